@@ -31,7 +31,7 @@ from typing import Any
 
 from lqgltr import mission, study
 from lqgltr._blas import pinned_blas
-from lqgltr._io import atomic_output_dir, atomic_write_bytes, atomic_write_text, dumps_json, read_json_object
+from lqgltr._io import atomic_output_dir, atomic_write_text, dumps_json, read_json_object
 from lqgltr.errors import ConfigError, InputError
 from lqgltr.fidelity.config import JSON_DIGITS as FIDELITY_DIGITS
 from lqgltr.fidelity.config import study_digest
@@ -48,6 +48,7 @@ from lqgltr.report.margins_compact import (
     plant_margin_sweep,
 )
 from lqgltr.report.mission_view import mission_section
+from lqgltr.report.pdf import write_pdf
 from lqgltr.report.provenance import environment, provenance, study_path
 
 __all__ = ["CSS", "TEMPLATE", "ReportArtifacts", "build_report", "draw_figures", "render_html", "resolve_template_dir",
@@ -69,8 +70,6 @@ RESULTS_CLEAN = 1e-12
 ENVIRONMENT_FILE = "environment.json"
 #: Resolution of the PNG figures of the PDF [dots per inch] (the figures are 6.4 in wide).
 PDF_DPI = 200
-#: Fixed PDF identifier (WeasyPrint would otherwise derive a random one).
-PDF_IDENTIFIER = b"lqgltr-design-report"
 
 
 @dataclass(frozen=True)
@@ -249,17 +248,6 @@ def render_html(context: Mapping[str, Any], *, template_dir: Path | None = None,
             raise  # a built-in template: an internal error
         kind = "unsafe operation refused" if isinstance(exc, jinja2.sandbox.SecurityError) else type(exc).__name__
         raise InputError(template_field, f"template {getattr(exc, 'name', None) or TEMPLATE}: {kind}: {exc}") from None
-
-
-def write_pdf(html: str, path: Path, *, base_url: Path) -> Path:
-    """Print ``html`` to ``path`` with WeasyPrint (``@media print`` rules), deterministically."""
-    import weasyprint
-
-    doc = weasyprint.HTML(string=html, base_url=str(base_url), media_type="print").render()
-    doc.metadata.created = None
-    doc.metadata.modified = None
-    doc.metadata.generator = "lqgltr report (WeasyPrint)"
-    return atomic_write_bytes(path, doc.write_pdf(pdf_identifier=PDF_IDENTIFIER))
 
 
 def _load_campaign(campaign: Any, cfg: Any, existing: Path | None) -> Mapping[str, Any] | None:

@@ -257,9 +257,12 @@ def environment(config_path: str | Path | None = None) -> dict[str, Any]:
     diffs: dict[str, dict[str, str]] = {}
     if lock_path is not None and lock_path.is_file():
         pins = read_lock(lock_path)
-        for name, installed in versions.items():
-            want = pins.get(name.lower())
-            if want is not None and want != installed:
+        # Every pin, not only the direct dependencies: the PDF's bytes depend on fontTools,
+        # pydyf and Pillow, the figures' on matplotlib's own dependencies.
+        installed_pins = package_versions(tuple(pins))
+        for name, want in pins.items():
+            installed = installed_pins[name]
+            if want != installed:
                 diffs[name] = {"installed": installed, "lock": want}
     return {
         "python": platform.python_version(),
