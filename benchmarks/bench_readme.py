@@ -108,7 +108,7 @@ def main(argv: list[str] | None = None) -> int:
         t_report = _timed([str(venv / "bin" / "lqgltr"), "report", STUDY, "--out", REPORT_OUT], cwd=clone, env=env)
         load_r = _load()
         changed = subprocess.run(["git", "status", "--porcelain"], cwd=clone, capture_output=True, text=True,
-                                 check=True).stdout.strip()
+                                 check=True).stdout.rstrip()
         total = t_install + t_report
         cache = "machine's pip cache" if args.quick else "empty pip cache (downloads)"
         print(f"  pip install . ({cache}):  {t_install:6.1f} s wall (load {load_i})")
