@@ -1,7 +1,7 @@
 """Time of the full REMUS leader + follower LQG/LTR design against a python-control baseline.
 
     python benchmarks/bench_design.py            # everything below, one run each
-    python benchmarks/bench_design.py --quick    # sections 2 and 3 only (no per-frequency loop, no n = 100)
+    python benchmarks/bench_design.py --quick    # sections 2 to 5 (no per-frequency loop of section 1)
 
 Sections (each a ratio or a wall time on this machine, one process, interleaved):
 
@@ -12,7 +12,12 @@ Sections (each a ratio or a wall time on this machine, one process, interleaved)
 3. a discrete leader + follower design at 10 Hz with a 20-value rho sweep (``c2d`` + ``ltr``) vs
    the same by hand with ``control.dlqr`` / ``control.dlqe`` (baseline script ``--discrete``);
 4. ``ltr(..., square_up="auto")`` on a random n = 100 plant (2 inputs, 3 outputs), 20 rho
-   (goal <= 5 s).
+   (goal <= 5 s);
+5. the per-rho work: one ``kalman(..., check=False)`` call (what an LTR sweep makes per rho; the
+   detectability test runs once per sweep) vs ``control.lqe`` on random n = 5, 40, 100 plants
+   with 3 outputs, CPU time per call: against python-control's default solver (SciPy's
+   ``solve_continuous_are``, what ``pip install control`` gives) and, when slycot is installed,
+   against its SLICOT SB02MD path.
 
 Each design: LQR target (Q, R of ``studies/remus_platoon.yaml``), automatic square-up, a
 20-value rho sweep (1e-2 .. 1e6) of Kalman filters with the fictitious noise rho*Bbar*Bbar^T,
@@ -198,6 +203,47 @@ def big_square_up() -> None:
           f"recovery error {res.recovery_error[0]:.3f} -> {res.recovery_error[-1]:.4f}")
 
 
+def per_rho_kalman() -> None:
+    import control
+
+    from lqgltr.design.riccati import kalman
+
+    try:
+        import slycot  # noqa: F401
+        have_slycot = True
+    except ImportError:
+        have_slycot = False
+    rng = np.random.default_rng(0)
+    print("per-rho Kalman filter, CPU time per call [ms] (median of 5 x 10 calls)")
+    print("     n   kalman(check=False)   control.lqe (SciPy)   ratio" + ("   control.lqe (slycot)   ratio" if have_slycot else ""))
+    for n in (5, 40, 100):
+        A = rng.standard_normal((n, n)) / np.sqrt(n) - 1.5 * np.eye(n)
+        C = rng.standard_normal((3, n))
+        W, V, G = np.eye(n), np.eye(3), np.eye(n)
+
+        def per_call(fn):
+            fn()
+            runs = []
+            for _ in range(5):
+                t0 = time.process_time()
+                for _ in range(10):
+                    fn()
+                runs.append((time.process_time() - t0) / 10 * 1e3)
+            return float(np.median(runs))
+
+        ours_ms = per_call(lambda: kalman(A, C, W=W, V=V, check=False))
+        base_ms = per_call(lambda: control.lqe(A, G, C, W, V, method="scipy"))
+        L_ours = kalman(A, C, W=W, V=V, check=False).L
+        L_base = np.asarray(control.lqe(A, G, C, W, V, method="scipy")[0])
+        assert np.allclose(L_ours, L_base, rtol=1e-6, atol=1e-9), "kalman and control.lqe disagree"
+        line = f"  {n:4d}   {ours_ms:19.2f}   {base_ms:19.2f}   {base_ms / ours_ms:4.2f}x"
+        if have_slycot:
+            sly_ms = per_call(lambda: control.lqe(A, G, C, W, V, method="slycot"))
+            line += f"   {sly_ms:20.2f}   {sly_ms / ours_ms:4.2f}x"
+        print(line)
+    print("ratio = control.lqe time / kalman time (> 1: kalman is faster); the same gains to 1e-6")
+
+
 if __name__ == "__main__":
     import sys
 
@@ -206,5 +252,5 @@ if __name__ == "__main__":
     if not quick:  # the per-frequency python-control loop alone takes 20-50 s
         main()
     study_vs_baseline()
-    if not quick:
-        big_square_up()
+    big_square_up()
+    per_rho_kalman()
