@@ -298,7 +298,10 @@ def _seed_argument(p: argparse.ArgumentParser, what: str) -> None:
          lambda p: _seed_argument(p, "study"))
 def cmd_simulate(args: argparse.Namespace) -> int:
     """``lqgltr simulate CONFIG``."""
-    cfg, out, design = _load_and_design(args, check=lambda c: c.mission_spec(), margins=False)  # tables unused
+    # Its own subdirectory by default: its results.json is not the report's (same name, other
+    # content), and the report's directory is often committed.
+    cfg, out, design = _load_and_design(args, "simulate", check=lambda c: c.mission_spec(),
+                                        margins=False)  # margins tables unused
     spec = cfg.mission_spec()
     seed = cfg.seed if args.seed is None else args.seed
     controllers = mission.controllers_from_design(design, leader=spec.leader_plant, follower=spec.follower_plant)

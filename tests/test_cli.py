@@ -474,3 +474,22 @@ def test_closed_stdout_ends_quietly_after_the_files_are_written(tmp_path):
     assert proc.wait(timeout=600) == 141, err
     assert err == ""
     assert (out / "design.json").is_file()
+
+
+def test_simulate_by_default_leaves_the_report_directory_alone(tmp_path, capsys, monkeypatch):
+    """`simulate` writes reports/<study>/simulate/ by default: its results.json (Table 1 of one
+    seed) once replaced the committed report's results.json of the same name (2026-12-21)."""
+    d = yaml.safe_load((STUDIES / "remus_platoon.yaml").read_text())
+    d["name"] = "mini"
+    d["mission"].update(field_length=60.0, field_width=135.0, mine_count=5, time_limit=900.0)
+    cfg = write_cfg(tmp_path, d)
+    report_dir = tmp_path / "reports" / "mini"
+    report_dir.mkdir(parents=True)
+    (report_dir / "results.json").write_text('{"report": true}\n')
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run(["simulate", cfg, "--seed", "7"], capsys)
+    assert code == 0, err
+    assert (report_dir / "results.json").read_text() == '{"report": true}\n'
+    res = json.loads((report_dir / "simulate" / "results.json").read_text())
+    assert res["seed"] == 7 and (report_dir / "simulate" / "trajectories.npz").is_file()
+    assert str(Path("reports") / "mini" / "simulate") in out
