@@ -5,6 +5,7 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
+import scipy.linalg
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -160,6 +161,21 @@ def test_discrete_zeros_are_z_plane_values():
     assert not outside.minimum_phase
 
 
+def _pycontrol_pencil_zeros(A, B, C, D):
+    """python-control's ``StateSpace.zeros()`` for square systems without slycot (statesp.py:
+    the finite generalized eigenvalues of ([A B; C D], [I 0; 0 0])).
+
+    Called directly because with slycot installed ``zeros()`` goes through AB08ND, whose slycot
+    0.7.1 wrapper raises "illegal value: ldwork" for n < m (found 2026-12-21 with n = 1, m = 3).
+    """
+    n = A.shape[0]
+    L = np.block([[A, B], [C, D]])
+    M = np.zeros_like(L)
+    M[:n, :n] = np.eye(n)
+    ev = scipy.linalg.eigvals(L, M)
+    return ev[np.isfinite(ev)].astype(complex)
+
+
 @settings(max_examples=40, deadline=None)
 @given(n=st.integers(1, 6), m=st.integers(1, 3), direct=st.booleans(), seed=st.integers(0, 10_000))
 def test_square_random_matches_python_control(n, m, direct, seed):
@@ -169,7 +185,7 @@ def test_square_random_matches_python_control(n, m, direct, seed):
     A, B, C = rng.standard_normal((n, n)), rng.standard_normal((n, m)), rng.standard_normal((m, n))
     D = rng.standard_normal((m, m)) if direct else np.zeros((m, m))
     z = transmission_zeros((A, B, C, D)).zeros
-    zc = control.ss(A, B, C, D).zeros()
+    zc = _pycontrol_pencil_zeros(A, B, C, D)
     zc = zc[np.isfinite(zc) & (np.abs(zc) < 1e6)]
     assert z.size == zc.size
     np.testing.assert_allclose(_sorted(z), _sorted(zc), atol=1e-6 * max(1.0, np.abs(zc).max(initial=1)))
