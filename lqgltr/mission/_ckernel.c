@@ -85,11 +85,12 @@ static inline double next_normal(uint64_t *state, int k)
 }
 
 /* ---- plant ---------------------------------------------------------------------------- */
-static inline void deriv(const double *s, double T, double d, int64_t mode, const double *lin,
-                         const double *p, double tgain, double cx, double cy, double uref,
-                         double *out)
+/* c, sn: cos and sin of the heading s[3] */
+static inline void deriv(const double *s, double c, double sn, double T, double d, int64_t mode,
+                         const double *lin, const double *p, double tgain, double cx, double cy,
+                         double uref, double *out)
 {
-    double u = s[0], v = s[1], r = s[2], psi = s[3];
+    double u = s[0], v = s[1], r = s[2];
     if (mode == 0) {
         out[0] = lin[0] * (u - lin[8]) + lin[1] * (T - lin[9]);
         out[1] = lin[2] * v + lin[3] * r + lin[6] * d;
@@ -107,14 +108,15 @@ static inline void deriv(const double *s, double T, double d, int64_t mode, cons
         out[2] = p[3] * Y + p[4] * N;
     }
     out[3] = r;
-    double c = cos(psi), sn = sin(psi);
     out[4] = u * c - v * sn + cx;
     out[5] = u * sn + v * c + cy;
     out[6] = uref - u;
 }
 
-static void rk4(double *s, double T, double d, int64_t mode, const double *lin, const double *nl,
-                double tgain, double uref, double cx, double cy, double dt, int64_t substeps)
+/* c0, s0: cos and sin of the heading s[3] on entry (the first stage's; computed once per step) */
+static void rk4(double *s, double c0, double s0, double T, double d, int64_t mode, const double *lin,
+                const double *nl, double tgain, double uref, double cx, double cy, double dt,
+                int64_t substeps)
 {
     double kk[4][7], tmp[7];
     double h = 0.5 * dt;
@@ -126,7 +128,12 @@ static void rk4(double *s, double T, double d, int64_t mode, const double *lin, 
                 double c = stage == 3 ? dt : h;
                 for (int a = 0; a < 7; a++) tmp[a] = s[a] + c * kk[stage - 1][a];
             }
-            deriv(tmp, T, d, mode, lin, nl, tgain, cx, cy, uref, kk[stage]);
+            double c = c0, sn = s0;
+            if (it > 0 || stage > 0) {
+                c = cos(tmp[3]);
+                sn = sin(tmp[3]);
+            }
+            deriv(tmp, c, sn, T, d, mode, lin, nl, tgain, cx, cy, uref, kk[stage]);
         }
         for (int a = 0; a < 7; a++)
             s[a] += dt / 6.0 * (kk[0][a] + 2.0 * kk[1][a] + 2.0 * kk[2][a] + kk[3][a]);
@@ -192,17 +199,41 @@ static void ekf_step(double *z, double *P, double rho, double beta, double psi, 
         IKH[a][0] -= K[a][0] * h00 + K[a][1] * h10;
         IKH[a][1] -= K[a][0] * h01 + K[a][1] * h11;
     }
-    for (int a = 0; a < 4; a++)
-        for (int b = 0; b < 4; b++) {
-            double acc = 0.0;
-            for (int c = 0; c < 4; c++) acc += IKH[a][c] * Pp[c][b];
-            A[a][b] = acc;
-        }
     double rr0 = sr * sr, rr1 = sb * sb;
+    /* Joseph form P = (I - KH) Pp (I - KH)^T + K R K^T. Columns 2, 3 of I - KH are those of the
+     * identity (H has two non-zero columns), so with Pp and A finite the terms 0 * x of the
+     * 4-term sums add signed zeros to a sum that started at +0.0 (never -0.0): no-ops, left
+     * out; 1.0 * x = x. Non-finite entries take the full sums (kernel.ekf_step, same order). */
+    int fin = 1;
+    for (int b = 0; b < 4; b++) fin &= isfinite(Pp[2][b]) && isfinite(Pp[3][b]);
+    if (fin) {
+        for (int a = 0; a < 4; a++)
+            for (int b = 0; b < 4; b++) {
+                double acc = 0.0;
+                acc += IKH[a][0] * Pp[0][b];
+                acc += IKH[a][1] * Pp[1][b];
+                if (a >= 2) acc += Pp[a][b];
+                A[a][b] = acc;
+            }
+        for (int a = 0; a < 4; a++) fin &= isfinite(A[a][2]) && isfinite(A[a][3]);
+    } else {
+        for (int a = 0; a < 4; a++)
+            for (int b = 0; b < 4; b++) {
+                double acc = 0.0;
+                for (int c = 0; c < 4; c++) acc += IKH[a][c] * Pp[c][b];
+                A[a][b] = acc;
+            }
+    }
     for (int a = 0; a < 4; a++)
         for (int b = 0; b < 4; b++) {
             double acc = 0.0;
-            for (int c = 0; c < 4; c++) acc += A[a][c] * IKH[b][c];
+            if (fin) {
+                acc += A[a][0] * IKH[b][0];
+                acc += A[a][1] * IKH[b][1];
+                if (b >= 2) acc += A[a][b];
+            } else {
+                for (int c = 0; c < 4; c++) acc += A[a][c] * IKH[b][c];
+            }
             P[a * 4 + b] = acc + K[a][0] * rr0 * K[b][0] + K[a][1] * rr1 * K[b][1];
         }
 }
@@ -261,14 +292,13 @@ typedef struct {
     double *t_done, *min_sep;
 } Arrays;
 
-/* Side-scan imaging of vehicle j (kernel._sense). */
-static void sense(int64_t run, int64_t j, const double *st, double t, const int64_t *ip,
-                  const double *fp, const Arrays *ar, uint64_t *state, double hl)
+/* Side-scan imaging of vehicle j, heading (hx, hy) = (cos, sin) psi (kernel._sense). */
+static void sense(int64_t run, int64_t j, const double *st, double hx, double hy, double t,
+                  const int64_t *ip, const double *fp, const Arrays *ar, uint64_t *state, double hl)
 {
     int64_t nx = ip[I_NX], ny = ip[I_NY], M = ip[I_M];
     double cell = fp[F_CELL], ox = fp[F_SE_OX], oy = fp[F_SE_OY];
-    double pX = st[j * 7 + 4], pY = st[j * 7 + 5], ps = st[j * 7 + 3];
-    double hx = cos(ps), hy = sin(ps);
+    double pX = st[j * 7 + 4], pY = st[j * 7 + 5];
     double w2 = 0.5 * fp[F_SWATH];
     double ext = w2 + hl + cell;
     int64_t i0 = imax((int64_t)floor((pX - ext - ox) / cell), 0);
@@ -320,8 +350,9 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
     const double *wp = ar.wp;
     const int64_t n_nodes = spatial ? gnx * gny : 0;
 
-    /* per-run work arrays: st | xk | ua | psid | ey | relerr | fe | zk | Pk | xn | nodes | cur | cv */
-    size_t nd = (size_t)(7 * V + V * nk + 2 * V + 3 * V + 2 * V + 4 * V + 16 * V + nk + 2 * n_nodes + 2 + 2 * V);
+    /* per-run work arrays: st | xk | ua | psid | ey | relerr | fe | zk | Pk | xn | nodes | cur | cv | hc | hs */
+    size_t nd = (size_t)(7 * V + V * nk + 2 * V + 3 * V + 2 * V + 4 * V + 16 * V + nk + 2 * n_nodes + 2 + 2 * V
+                         + 2 * V);
     double *work = malloc(nd * sizeof(double));
     uint8_t *ekf_init = malloc((size_t)V);
     if (!work || !ekf_init) {
@@ -332,6 +363,7 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
     double *st = work, *xk = st + 7 * V, *ua = xk + V * nk, *psid = ua + 2 * V, *ey = psid + V;
     double *relerr = ey + V, *fe = relerr + V, *zk = fe + 2 * V, *Pk = zk + 4 * V;
     double *xn = Pk + 16 * V, *nodes = xn + nk, *cur = nodes + 2 * n_nodes, *cv = cur + 2;
+    double *hc = cv + 2 * V, *hs = hc + V;
     double y[3], uc[2];
 
     for (int64_t run = ip[I_R0]; run < ip[I_R1]; run++) {
@@ -373,7 +405,7 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
                 }
             }
             /* leader: waypoint LOS with circle of acceptance (eq. 3.1) */
-            double X0 = st[4], Y0 = st[5], psi0 = st[3];
+            double X0 = st[4], Y0 = st[5];
             while (wpi < nwp) {
                 double ddx = wp[2 * wpi] - X0, ddy = wp[2 * wpi + 1] - Y0;
                 if (!(ddx * ddx + ddy * ddy < racc * racc)) break;
@@ -383,6 +415,11 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
                 ar.t_done[run] = t;
                 break;
             }
+            /* cos and sin of every heading, once per step: guidance, sensor and the first RK4 stage */
+            for (int64_t j = 0; j < V; j++) {
+                hc[j] = cos(st[j * 7 + 3]);
+                hs[j] = sin(st[j * 7 + 3]);
+            }
             psid[0] = atan2(wp[2 * wpi + 1] - Y0, wp[2 * wpi] - X0);
             ey[0] = st[6];
             double nX, nY;
@@ -390,8 +427,8 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
                 nX = fp[F_LAT_DIR0];
                 nY = fp[F_LAT_DIR1];
             } else {
-                nX = -fp[F_ATTACH] * sin(psi0);
-                nY = fp[F_ATTACH] * cos(psi0);
+                nX = -fp[F_ATTACH] * hs[0];
+                nY = fp[F_ATTACH] * hc[0];
             }
             /* followers: range/bearing to the reference -> formation point -> e_x (3.2), LOS */
             for (int64_t i = 1; i < V; i++) {
@@ -436,7 +473,7 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
                 relerr[i] = sqrt(ex * ex + eyy * eyy);
                 double lo = ar.lat_off[i], fo = ar.fwd_off[i];
                 double PX = hX + lo * nX, PY = hY + lo * nY;
-                double c = cos(psi), sn = sin(psi);
+                double c = hc[i], sn = hs[i];
                 ey[i] = PX * c + PY * sn - fo - kchase;
                 psid[i] = atan2(PY, PX);
                 double TX = dX + lo * nX, TY = dY + lo * nY;
@@ -500,7 +537,7 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
                 for (int64_t j = 0; j < V; j++) {
                     if (fabs(st[j * 7 + 2]) > fp[F_RMAX]) continue;
                     double hl = 0.5 * fabs(st[j * 7 + 0]) * Tc * (double)sens_every;
-                    sense(run, j, st, t, ip, fp, &ar, state, hl);
+                    sense(run, j, st, hc[j], hs[j], t, ip, fp, &ar, state, hl);
                 }
             }
             /* plant: RK4 with the input held over the controller period */
@@ -509,8 +546,8 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
                 double d = ua[2 * j + 1];
                 double *s = st + j * 7;
                 double e_prev = s[6];
-                rk4(s, T, d, mode, ar.lin, ar.nl, fp[F_TGAIN], fp[F_UREF], cv[2 * j], cv[2 * j + 1],
-                    dt, substeps);
+                rk4(s, hc[j], hs[j], T, d, mode, ar.lin, ar.nl, fp[F_TGAIN], fp[F_UREF], cv[2 * j],
+                    cv[2 * j + 1], dt, substeps);
                 if (ip[I_AW_INT] && j == 0
                     && ((ua[0] >= tmax - t_op && s[6] > e_prev) || (ua[0] <= tmin - t_op && s[6] < e_prev)))
                     s[6] = e_prev;

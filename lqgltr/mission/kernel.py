@@ -38,8 +38,9 @@ def _wrap(a: float) -> float:
 
 
 @njit(inline="always")
-def _deriv(s, T, d, mode, lin, nl, tgain, cx, cy, uref, out):
-    u, v, r, psi = s[0], s[1], s[2], s[3]
+def _deriv(s, c, sn, T, d, mode, lin, nl, tgain, cx, cy, uref, out):
+    """State derivative of one vehicle; ``c, sn`` are cos and sin of the heading ``s[3]``."""
+    u, v, r = s[0], s[1], s[2]
     if mode == 0:
         out[0] = lin[0] * (u - lin[8]) + lin[1] * (T - lin[9])
         out[1] = lin[2] * v + lin[3] * r + lin[6] * d
@@ -50,7 +51,6 @@ def _deriv(s, T, d, mode, lin, nl, tgain, cx, cy, uref, out):
         out[1] = dv
         out[2] = dr
     out[3] = r
-    c, sn = np.cos(psi), np.sin(psi)
     out[4] = u * c - v * sn + cx
     out[5] = u * sn + v * c + cy
     out[6] = uref - u
@@ -117,19 +117,41 @@ def ekf_step(z, P, rho, beta, psi, dt, q, sr, sb):
         IKH[a, a] = 1.0
         IKH[a, 0] -= K[a, 0] * h00 + K[a, 1] * h10
         IKH[a, 1] -= K[a, 0] * h01 + K[a, 1] * h11
+    rr0, rr1 = sr * sr, sb * sb
+    # Joseph form P = (I - KH) Pp (I - KH)^T + K R K^T. Columns 2, 3 of I - KH are those of the
+    # identity (H has two non-zero columns), so with Pp and A finite the terms 0 * x of the
+    # 4-term sums add signed zeros to a sum that started at +0.0 (never -0.0): no-ops, left out;
+    # 1.0 * x = x. Non-finite entries take the full sums (the same numbers as before).
+    fin = True
+    for b in range(4):
+        fin = fin and np.isfinite(Pp[2, b]) and np.isfinite(Pp[3, b])
     A = np.empty((4, 4))
     for a in range(4):
         for b in range(4):
             acc = 0.0
-            for c in range(4):
-                acc += IKH[a, c] * Pp[c, b]
+            if fin:
+                acc += IKH[a, 0] * Pp[0, b]
+                acc += IKH[a, 1] * Pp[1, b]
+                if a >= 2:
+                    acc += Pp[a, b]
+            else:
+                for c in range(4):
+                    acc += IKH[a, c] * Pp[c, b]
             A[a, b] = acc
-    rr0, rr1 = sr * sr, sb * sb
+    if fin:
+        for a in range(4):
+            fin = fin and np.isfinite(A[a, 2]) and np.isfinite(A[a, 3])
     for a in range(4):
         for b in range(4):
             acc = 0.0
-            for c in range(4):
-                acc += A[a, c] * IKH[b, c]
+            if fin:
+                acc += A[a, 0] * IKH[b, 0]
+                acc += A[a, 1] * IKH[b, 1]
+                if b >= 2:
+                    acc += A[a, b]
+            else:
+                for c in range(4):
+                    acc += A[a, c] * IKH[b, c]
             P[a, b] = acc + K[a, 0] * rr0 * K[b, 0] + K[a, 1] * rr1 * K[b, 1]
 
 
@@ -166,10 +188,10 @@ def _field_at(nodes, cu, X, Y, out, j):
 
 
 @njit
-def _sense(run, j, st, t, tm, se, ri, out, state, hl, nx, ny, M):
-    """Side-scan imaging of vehicle ``j``: coverage cells and detections abeam within half a swath."""
-    pX, pY, ps = st[j, 4], st[j, 5], st[j, 3]
-    hx, hy = np.cos(ps), np.sin(ps)
+def _sense(run, j, st, hx, hy, t, tm, se, ri, out, state, hl, nx, ny, M):
+    """Side-scan imaging of vehicle ``j`` (heading ``(hx, hy) = (cos, sin) psi``): coverage cells
+    and detections abeam within half a swath."""
+    pX, pY = st[j, 4], st[j, 5]
     w2 = 0.5 * se.swath
     ext = w2 + hl + se.cell
     i0 = max(int(np.floor((pX - ext - se.origin[0]) / se.cell)), 0)
@@ -197,13 +219,14 @@ def _sense(run, j, st, t, tm, se, ri, out, state, hl, nx, ny, M):
 
 
 @njit(inline="always")
-def _rk4(s, T, d, pl, cx, cy, dt, substeps, kk, tmp):
-    """``substeps`` RK4 steps of one vehicle's state ``s`` with thrust ``T`` and rudder ``d`` held.
+def _rk4(s, c0, s0, T, d, pl, cx, cy, dt, substeps, kk, tmp):
+    """``substeps`` RK4 steps of one vehicle's state ``s`` with thrust ``T`` and rudder ``d`` held;
+    ``c0, s0`` are cos and sin of the heading ``s[3]`` on entry (the first stage's).
 
     The four stages share one call site of the (inlined) derivative, so it is compiled once.
     """
     h = 0.5 * dt
-    for _ in range(substeps):
+    for it in range(substeps):
         for stage in range(4):
             if stage == 0:
                 for a in range(7):
@@ -212,7 +235,10 @@ def _rk4(s, T, d, pl, cx, cy, dt, substeps, kk, tmp):
                 c = dt if stage == 3 else h
                 for a in range(7):
                     tmp[a] = s[a] + c * kk[stage - 1, a]
-            _deriv(tmp, T, d, pl.mode, pl.linear, pl.nonlinear, pl.thrust_gain, cx, cy, pl.uref, kk[stage])
+            c, sn = c0, s0
+            if it > 0 or stage > 0:
+                c, sn = np.cos(tmp[3]), np.sin(tmp[3])
+            _deriv(tmp, c, sn, T, d, pl.mode, pl.linear, pl.nonlinear, pl.thrust_gain, cx, cy, pl.uref, kk[stage])
         for a in range(7):
             s[a] += dt / 6.0 * (kk[0, a] + 2.0 * kk[1, a] + 2.0 * kk[2, a] + kk[3, a])
 
@@ -254,6 +280,8 @@ def simulate(tm, pl, ck, fm, cu, nv, se, ri, out, r0, r1):
         cur = np.zeros((1, 2))
         nodes = np.zeros((cu.nx * cu.ny if cu.spatial else 0, 2))
         cv = np.zeros((V, 2))
+        hc = np.zeros(V)
+        hs = np.zeros(V)
         wpi = 0
         msep = np.inf
         out.t_done[run] = np.nan
@@ -275,19 +303,23 @@ def simulate(tm, pl, ck, fm, cu, nv, se, ri, out, r0, r1):
                     cv[j, 0] = cur[0, 0]
                     cv[j, 1] = cur[0, 1]
             # -- leader: waypoint LOS with circle of acceptance (eq. 3.1)
-            X0, Y0, psi0 = st[0, 4], st[0, 5], st[0, 3]
+            X0, Y0 = st[0, 4], st[0, 5]
             while wpi < nwp and (wp[wpi, 0] - X0) ** 2 + (wp[wpi, 1] - Y0) ** 2 < fm.racc * fm.racc:
                 wpi += 1
             if wpi >= nwp:
                 out.t_done[run] = t
                 break
+            # cos and sin of every heading, once per step: guidance, sensor and the first RK4 stage
+            for j in range(V):
+                hc[j] = np.cos(st[j, 3])
+                hs[j] = np.sin(st[j, 3])
             psid[0] = np.arctan2(wp[wpi, 1] - Y0, wp[wpi, 0] - X0)
             ey[0] = st[0, 6]
             # lateral unit vector of the formation: field-fixed (swap) or attached to the leader
             if fm.mode == 0:
                 nX, nY = fm.lat_dir[0], fm.lat_dir[1]
             else:
-                nX, nY = -fm.attach_sign * np.sin(psi0), fm.attach_sign * np.cos(psi0)
+                nX, nY = -fm.attach_sign * hs[0], fm.attach_sign * hc[0]
             # -- followers: range/bearing to the reference -> formation point -> e_x (3.2), LOS
             for i in range(1, V):
                 psi = st[i, 3]
@@ -318,7 +350,7 @@ def simulate(tm, pl, ck, fm, cu, nv, se, ri, out, r0, r1):
                 relerr[i] = np.sqrt((hX - dX) ** 2 + (hY - dY) ** 2)
                 lo, fo = fm.lat_off[i], fm.fwd_off[i]
                 PX, PY = hX + lo * nX, hY + lo * nY
-                c, sn = np.cos(psi), np.sin(psi)
+                c, sn = hc[i], hs[i]
                 ey[i] = PX * c + PY * sn - fo - fm.kchase
                 psid[i] = np.arctan2(PY, PX)
                 # true formation error: desired position (k + x_d0i behind the point) - actual
@@ -375,14 +407,14 @@ def simulate(tm, pl, ck, fm, cu, nv, se, ri, out, r0, r1):
                     if abs(st[j, 2]) > se.rmax:
                         continue
                     hl = 0.5 * abs(st[j, 0]) * Tc * tm.sens_every
-                    _sense(run, j, st, t, tm, se, ri, out, state, hl, nx, ny, M)
+                    _sense(run, j, st, hc[j], hs[j], t, tm, se, ri, out, state, hl, nx, ny, M)
             # -- plant: RK4 with the input held over the controller period
             for j in range(V):
                 T = ua[j, 0] + t_op
                 d = ua[j, 1]
                 s = st[j]
                 e_prev = s[6]
-                _rk4(s, T, d, pl, cv[j, 0], cv[j, 1], tm.dt, tm.substeps, kk, tmp)
+                _rk4(s, hc[j], hs[j], T, d, pl, cv[j, 0], cv[j, 1], tm.dt, tm.substeps, kk, tmp)
                 # conditional integration of the leader's e_x0 (3.6) while the thrust is
                 # saturated in the direction the integral pushes it (anti-windup)
                 if pl.aw_int and j == 0 and (
