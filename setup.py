@@ -32,7 +32,7 @@ setup(
         Extension(
             "lqgltr.mission._ckernel",
             sources=["lqgltr/mission/_ckernel.c"],
-            extra_compile_args=["-O2", "-ffp-contract=off", "-fno-fast-math"],
+            extra_compile_args=["-O3", "-ffp-contract=off", "-fno-fast-math"],
         )
     ],
     cmdclass={"build_ext": OptionalBuildExt},

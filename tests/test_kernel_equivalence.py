@@ -38,7 +38,7 @@ def lib(tmp_path_factory) -> ctypes.CDLL:
     cc = sysconfig.get_config_var("CC") or "cc"
     cc = cc.split()[0] if shutil.which(cc.split()[0]) else "cc"
     out = tmp_path_factory.mktemp("ckernel") / "_ckernel.so"
-    cmd = [cc, "-O2", "-ffp-contract=off", "-fno-fast-math", "-fPIC", "-shared",
+    cmd = [cc, "-O3", "-ffp-contract=off", "-fno-fast-math", "-fPIC", "-shared",
            f"-I{sysconfig.get_paths()['include']}", str(SRC), "-o", str(out), "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True, check=False)
     assert res.returncode == 0, res.stderr

@@ -204,18 +204,25 @@ static void ekf_step(double *z, double *P, double rho, double beta, double psi, 
      * identity (H has two non-zero columns), so with Pp and A finite the terms 0 * x of the
      * 4-term sums add signed zeros to a sum that started at +0.0 (never -0.0): no-ops, left
      * out; 1.0 * x = x. Non-finite entries take the full sums (kernel.ekf_step, same order). */
-    int fin = 1;
-    for (int b = 0; b < 4; b++) fin &= isfinite(Pp[2][b]) && isfinite(Pp[3][b]);
+    /* x * 0.0 is 0 for finite x, NaN otherwise: fin says whether Pp's rows 2, 3 are finite */
+    double probe = 0.0;
+    for (int b = 0; b < 4; b++) probe += Pp[2][b] * 0.0 + Pp[3][b] * 0.0;
+    int fin = probe == 0.0;
     if (fin) {
         for (int a = 0; a < 4; a++)
             for (int b = 0; b < 4; b++) {
                 double acc = 0.0;
                 acc += IKH[a][0] * Pp[0][b];
                 acc += IKH[a][1] * Pp[1][b];
-                if (a >= 2) acc += Pp[a][b];
                 A[a][b] = acc;
             }
-        for (int a = 0; a < 4; a++) fin &= isfinite(A[a][2]) && isfinite(A[a][3]);
+        for (int b = 0; b < 4; b++) {
+            A[2][b] += Pp[2][b];
+            A[3][b] += Pp[3][b];
+        }
+        probe = 0.0;
+        for (int a = 0; a < 4; a++) probe += A[a][2] * 0.0 + A[a][3] * 0.0;
+        fin = probe == 0.0;
     } else {
         for (int a = 0; a < 4; a++)
             for (int b = 0; b < 4; b++) {
@@ -224,16 +231,29 @@ static void ekf_step(double *z, double *P, double rho, double beta, double psi, 
                 A[a][b] = acc;
             }
     }
-    for (int a = 0; a < 4; a++)
-        for (int b = 0; b < 4; b++) {
-            double acc = 0.0;
-            if (fin) {
+    double AI[4][4];
+    if (fin) {
+        for (int a = 0; a < 4; a++) {
+            for (int b = 0; b < 4; b++) {
+                double acc = 0.0;
                 acc += A[a][0] * IKH[b][0];
                 acc += A[a][1] * IKH[b][1];
-                if (b >= 2) acc += A[a][b];
-            } else {
-                for (int c = 0; c < 4; c++) acc += A[a][c] * IKH[b][c];
+                AI[a][b] = acc;
             }
+            AI[a][2] += A[a][2];
+            AI[a][3] += A[a][3];
+        }
+    } else {
+        for (int a = 0; a < 4; a++)
+            for (int b = 0; b < 4; b++) {
+                double acc = 0.0;
+                for (int c = 0; c < 4; c++) acc += A[a][c] * IKH[b][c];
+                AI[a][b] = acc;
+            }
+    }
+    for (int a = 0; a < 4; a++)
+        for (int b = 0; b < 4; b++) {
+            double acc = AI[a][b];
             P[a * 4 + b] = acc + K[a][0] * rr0 * K[b][0] + K[a][1] * rr1 * K[b][1];
         }
 }
@@ -417,8 +437,9 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
             }
             /* cos and sin of every heading, once per step: guidance, sensor and the first RK4 stage */
             for (int64_t j = 0; j < V; j++) {
-                hc[j] = cos(st[j * 7 + 3]);
-                hs[j] = sin(st[j * 7 + 3]);
+                double psi = st[j * 7 + 3]; /* one load: gcc pairs the two calls into one sincos */
+                hc[j] = cos(psi);
+                hs[j] = sin(psi);
             }
             psid[0] = atan2(wp[2 * wpi + 1] - Y0, wp[2 * wpi] - X0);
             ey[0] = st[6];

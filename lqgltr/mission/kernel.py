@@ -122,9 +122,11 @@ def ekf_step(z, P, rho, beta, psi, dt, q, sr, sb):
     # identity (H has two non-zero columns), so with Pp and A finite the terms 0 * x of the
     # 4-term sums add signed zeros to a sum that started at +0.0 (never -0.0): no-ops, left out;
     # 1.0 * x = x. Non-finite entries take the full sums (the same numbers as before).
-    fin = True
+    # x * 0.0 is 0 for finite x, NaN otherwise: fin says whether Pp's rows 2, 3 are finite
+    probe = 0.0
     for b in range(4):
-        fin = fin and np.isfinite(Pp[2, b]) and np.isfinite(Pp[3, b])
+        probe += Pp[2, b] * 0.0 + Pp[3, b] * 0.0
+    fin = probe == 0.0
     A = np.empty((4, 4))
     for a in range(4):
         for b in range(4):
@@ -132,15 +134,18 @@ def ekf_step(z, P, rho, beta, psi, dt, q, sr, sb):
             if fin:
                 acc += IKH[a, 0] * Pp[0, b]
                 acc += IKH[a, 1] * Pp[1, b]
-                if a >= 2:
-                    acc += Pp[a, b]
             else:
                 for c in range(4):
                     acc += IKH[a, c] * Pp[c, b]
             A[a, b] = acc
     if fin:
+        for b in range(4):
+            A[2, b] += Pp[2, b]
+            A[3, b] += Pp[3, b]
+        probe = 0.0
         for a in range(4):
-            fin = fin and np.isfinite(A[a, 2]) and np.isfinite(A[a, 3])
+            probe += A[a, 2] * 0.0 + A[a, 3] * 0.0
+        fin = probe == 0.0
     for a in range(4):
         for b in range(4):
             acc = 0.0
