@@ -298,6 +298,45 @@ static void field_at(const double *nodes, const double *fp, int64_t gnx, int64_t
     }
 }
 
+/* ---- compensator ---------------------------------------------------------------------- */
+/* One period of a compensator of order nk (kernel.simulate, same sums in the same order):
+ * u_c = -(C x + D y), u_a = u_c saturated, x <- A x + B y + M (u_a - u_c). */
+static inline void compensate_n(const double *A, const double *B, const double *Mm, const double *C,
+                                const double *D, double *x, const double *y, int64_t nk,
+                                double tlo, double thi, double dmax, double *ua, double *xn)
+{
+    double uc[2];
+    for (int a = 0; a < 2; a++) {
+        double acc = 0.0;
+        for (int64_t b = 0; b < nk; b++) acc += C[a * nk + b] * x[b];
+        for (int b = 0; b < 3; b++) acc += D[a * 3 + b] * y[b];
+        uc[a] = -acc;
+    }
+    ua[0] = pymin(pymax(uc[0], tlo), thi);
+    ua[1] = pymin(pymax(uc[1], -dmax), dmax);
+    for (int64_t a = 0; a < nk; a++) {
+        double acc = 0.0;
+        for (int64_t b = 0; b < nk; b++) acc += A[a * nk + b] * x[b];
+        for (int b = 0; b < 3; b++) acc += B[a * 3 + b] * y[b];
+        acc += Mm[a * 2] * (ua[0] - uc[0]) + Mm[a * 2 + 1] * (ua[1] - uc[1]);
+        xn[a] = acc;
+    }
+    for (int64_t a = 0; a < nk; a++) x[a] = xn[a];
+}
+
+/* The common orders with nk a compile-time constant (unrolled loops; the same operations). */
+static void compensate(const double *A, const double *B, const double *Mm, const double *C,
+                       const double *D, double *x, const double *y, int64_t nk, double tlo,
+                       double thi, double dmax, double *ua, double *xn)
+{
+    switch (nk) {
+    case 4: compensate_n(A, B, Mm, C, D, x, y, 4, tlo, thi, dmax, ua, xn); break;
+    case 5: compensate_n(A, B, Mm, C, D, x, y, 5, tlo, thi, dmax, ua, xn); break;
+    case 6: compensate_n(A, B, Mm, C, D, x, y, 6, tlo, thi, dmax, ua, xn); break;
+    default: compensate_n(A, B, Mm, C, D, x, y, nk, tlo, thi, dmax, ua, xn); break;
+    }
+}
+
 /* ---- the batch ------------------------------------------------------------------------ */
 typedef struct {
     const double *lin, *nl, *ckA, *ckB, *ckM, *ckC, *ckD, *wp;
@@ -384,7 +423,7 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
     double *relerr = ey + V, *fe = relerr + V, *zk = fe + 2 * V, *Pk = zk + 4 * V;
     double *xn = Pk + 16 * V, *nodes = xn + nk, *cur = nodes + 2 * n_nodes, *cv = cur + 2;
     double *hc = cv + 2 * V, *hs = hc + V;
-    double y[3], uc[2];
+    double y[3];
 
     for (int64_t run = ip[I_R0]; run < ip[I_R1]; run++) {
         memcpy(st, ar.x0 + run * V * 7, (size_t)(V * 7) * sizeof(double));
@@ -509,22 +548,7 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
                 y[0] = st[j * 7 + 0] - fp[F_U_OP];
                 y[1] = wrap(st[j * 7 + 3] - psid[j]);
                 y[2] = ey[j];
-                for (int a = 0; a < 2; a++) {
-                    double acc = 0.0;
-                    for (int64_t b = 0; b < nk; b++) acc += C[a * nk + b] * x[b];
-                    for (int b = 0; b < 3; b++) acc += D[a * 3 + b] * y[b];
-                    uc[a] = -acc;
-                }
-                ua[2 * j] = pymin(pymax(uc[0], tmin - t_op), tmax - t_op);
-                ua[2 * j + 1] = pymin(pymax(uc[1], -dmax), dmax);
-                for (int64_t a = 0; a < nk; a++) {
-                    double acc = 0.0;
-                    for (int64_t b = 0; b < nk; b++) acc += A[a * nk + b] * x[b];
-                    for (int b = 0; b < 3; b++) acc += B[a * 3 + b] * y[b];
-                    acc += Mm[a * 2] * (ua[2 * j] - uc[0]) + Mm[a * 2 + 1] * (ua[2 * j + 1] - uc[1]);
-                    xn[a] = acc;
-                }
-                for (int64_t a = 0; a < nk; a++) x[a] = xn[a];
+                compensate(A, B, Mm, C, D, x, y, nk, tmin - t_op, tmax - t_op, dmax, ua + 2 * j, xn);
             }
             /* record */
             if (step % rec_every == 0) {
