@@ -6,6 +6,7 @@ detections) from ``seeds[i]`` only, so results do not depend on how a batch is c
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 from collections.abc import Callable, Sequence
@@ -23,9 +24,9 @@ from lqgltr.mission import native
 from lqgltr.mission.config import RESOURCE_ERROR_TYPE, MissionSpec, memory_limit_mb, memory_message
 from lqgltr.mission.controller import MissionControllers, discretize_compensator
 from lqgltr.mission.guidance import SCENARIOS, MissionPath, mission_path
-from lqgltr.mission.metrics import batch_metrics
+from lqgltr.mission.metrics import run_metrics
 from lqgltr.mission.mines import grid_shape, mine_field
-from lqgltr.mission.streams import run_seed_sequences, stream_states
+from lqgltr.mission.streams import N_STREAMS, run_seed_sequences, stream_states
 from lqgltr.mission.vehicles import PlantParameters, plant_parameters
 from lqgltr.remus import paper_values
 
@@ -350,39 +351,107 @@ def _chunk_size(spec: MissionSpec, scenario: str, keep: bool) -> int:
     return int(max(1, min(_CHUNK, (limit - (one - per)) // per)))
 
 
-def _trajectories(spec: MissionSpec, su: MissionSetup, out: L.Outputs, r: int, t: np.ndarray, mines: np.ndarray) -> dict:
-    valid = np.isfinite(out.rec[r, :, 0, L.COL["X"]])
-    tr = {n: out.rec[r, valid, :, k] for n, k in L.COL.items()}
-    tr.update(t=t[valid], wp_index=out.rec_run[r, valid, L.RUN_COL["wp_index"]],
-              current=out.rec_run[r, valid][:, [L.RUN_COL["current_X"], L.RUN_COL["current_Y"]]],
-              waypoints=su.path.waypoints, lane_x=su.path.lane_x, mines=mines[r], detected_by=out.det_v[r],
-              detection_time=out.det_t[r], coverage=out.cov[r],
+def _trajectories(spec: MissionSpec, su: MissionSetup, out: L.Outputs, r: int, t: np.ndarray, mines: np.ndarray,
+                  rows: int | None = None) -> dict:
+    """Trajectories of run ``r`` of ``out`` (its first ``rows`` record rows; default all)."""
+    rec, rec_run = out.rec[r, :rows], out.rec_run[r, :rows]
+    valid = np.isfinite(rec[:, 0, L.COL["X"]])
+    tr = {n: rec[valid, :, k] for n, k in L.COL.items()}
+    tr.update(t=t[valid], wp_index=rec_run[valid, L.RUN_COL["wp_index"]],
+              current=rec_run[valid][:, [L.RUN_COL["current_X"], L.RUN_COL["current_Y"]]],
+              waypoints=su.path.waypoints, lane_x=su.path.lane_x, mines=mines[r].copy(), detected_by=out.det_v[r].copy(),
+              detection_time=out.det_t[r].copy(), coverage=out.cov[r].copy(),
               field=np.array([0.0, 0.0, spec.field_width, spec.field_length]))
     return tr
 
 
+def recorded_rows(t_done: float, Tc: float, n_steps: int, rec_every: int, n_rec: int) -> int:
+    """Rows of ``Outputs.rec`` the kernel wrote for a run that finished at ``t_done`` (NaN: ran
+    the whole horizon of ``n_steps`` controller periods of ``Tc``).
+
+    The kernel records before the plant step of every ``rec_every``-th period and stops at the
+    period in which the leader passes its last waypoint (``t_done = step * Tc``, before that
+    period's record), so the rows written are ``0 .. ceil(steps / rec_every) - 1``; the rows
+    after them keep whatever the buffer held (NaN in a fresh :func:`_simulate` buffer).
+    """
+    steps = n_steps if not math.isfinite(t_done) else int(round(t_done / Tc))
+    return int(min(n_rec, -(-steps // rec_every)))
+
+
+class _Slots:
+    """Kernel outputs for ``n`` runs at a time, reused run after run (the batch's memory budget).
+
+    Run ``i`` of the batch is simulated in a free slot; once its metrics (and, with ``keep``,
+    its trajectories) are taken, the slot is free again. The record rows beyond a run's end
+    are not cleared: readers get the rows :func:`recorded_rows` says the kernel wrote.
+    """
+
+    def __init__(self, n: int, n_rec: int, V: int, grid: tuple[int, int], M: int, x0one: np.ndarray):
+        self.out = L.Outputs(rec=np.empty((n, n_rec, V, L.N_REC)), rec_run=np.empty((n, n_rec, L.N_REC_RUN)),
+                             cov=np.zeros((n, *grid), dtype=np.bool_), det_t=np.zeros((n, M)),
+                             det_v=np.zeros((n, M), dtype=np.int64), t_done=np.zeros(n), min_sep=np.zeros(n))
+        self.runs = L.RunInputs(x0=np.repeat(x0one[None], n, axis=0), rng=np.zeros((n, N_STREAMS), dtype=np.uint64),
+                                mines=np.zeros((n, M, 2)))
+
+    def load(self, k: int, rng: np.ndarray, mines: np.ndarray) -> None:
+        """Prepare slot ``k`` for a run with random-stream states ``rng`` and mine field ``mines``."""
+        self.runs.rng[k] = rng
+        self.runs.mines[k] = mines
+        self.out.cov[k] = False  # the kernel only ever sets cells
+
+
 def _batch(spec, controllers, scenario, current, seeds, keep: bool):
+    """Per-run metrics (and with ``keep`` trajectories) of the runs of ``seeds``, in run order.
+
+    The runs go through the kernel one by one on :func:`_threads` threads, in at most
+    :func:`_chunk_size` slots of outputs; the calling thread computes each run's metrics while
+    the kernel threads go on with the next runs (no number depends on that: runs share nothing).
+    """
     seqs = run_seed_sequences(seeds)
     if not seqs:
         raise InputError("seeds", "must contain at least one seed")
-    chunk_n = _chunk_size(spec, scenario, keep)
+    n_slots = min(_chunk_size(spec, scenario, keep), len(seqs))
     su = _setup(spec, controllers, scenario)
     rec_every = round(spec.record_dt / spec.controller_period)
-    x0one = _initial_state(spec, su, su.path.follower_side[0])
+    n_rec = su.n_steps // rec_every + 1
     comps = _compensators(spec, controllers, su.V)
+    args = _kernel_args(spec, controllers, su, current, su.n_steps, rec_every)
+    Tc = args[0].dt * args[0].substeps
+    mines, states = mine_field(spec, seqs), stream_states(seqs)
+    slots = _Slots(n_slots, n_rec, su.V, grid_shape(spec), mines.shape[1], _initial_state(spec, su, su.path.follower_side[0]))
+    t = np.arange(n_rec) * spec.record_dt
+    sim = kernel_simulate()
+    tm, pl, fm, cu, nv, se = args
+
+    def run(i: int) -> None:
+        k = i % n_slots
+        sim(tm, pl, comps, fm, cu, nv, se, slots.runs, slots.out, k, k + 1)
+
     out_m, out_t = [], []
-    for c0 in range(0, len(seqs), chunk_n):
-        chunk = seqs[c0:c0 + chunk_n]
-        mines = mine_field(spec, chunk)
-        x0 = np.repeat(x0one[None], len(chunk), axis=0)
-        out = _simulate(spec, controllers, su, x0, current, stream_states(chunk), mines, su.n_steps, rec_every, comps)
-        t = np.arange(out.rec.shape[1]) * spec.record_dt
-        ms = batch_metrics(out, t, su.path, su.lat_off, spec)
-        for r, m in enumerate(ms):
+    nt = _threads(len(seqs))
+    with contextlib.ExitStack() as stack:
+        pool = stack.enter_context(ThreadPoolExecutor(nt)) if nt > 1 else None
+        futs: dict[int, Any] = {}
+        stack.callback(lambda: [f.cancel() for f in futs.values()])  # on an error: no more runs
+        for i in range(len(seqs)):
+            while len(futs) < n_slots and i + len(futs) < len(seqs):  # fill the free slots
+                j = i + len(futs)
+                slots.load(j % n_slots, states[j], mines[j])
+                futs[j] = pool.submit(run, j) if pool is not None else None
+            f = futs.pop(i)
+            if f is not None:
+                f.result()
+            else:
+                run(i)
+            k = i % n_slots
+            o = slots.out
+            rows = recorded_rows(float(o.t_done[k]), Tc, su.n_steps, rec_every, n_rec)
+            m = run_metrics(o.rec[k, :rows], o.rec_run[k, :rows], t, su.path, su.lat_off, spec, o.t_done[k],
+                            o.min_sep[k], o.cov[k], o.det_v[k])
             m["acceptance_radius_m"] = float(su.racc)
             out_m.append(m)
             if keep:
-                out_t.append(_trajectories(spec, su, out, r, t, mines))
+                out_t.append(_trajectories(spec, su, o, k, t[:rows], slots.runs.mines, rows))
     return out_m, out_t
 
 
