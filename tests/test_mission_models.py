@@ -26,7 +26,7 @@ def test_compiled_nonlinear_plant_matches_remus():
         s = np.array([rng.uniform(0.5, 2), rng.normal(0, 0.1), rng.normal(0, 0.2), rng.uniform(-3, 3), 0, 0, 0])
         T, d = rng.uniform(0, 20), rng.uniform(-0.2, 0.2)
         out = np.empty(7)
-        _deriv(s, T, d, 1, p.linear, p.nonlinear, 1.0, 0.1, -0.2, 1.5, out)
+        _deriv(s, math.cos(s[3]), math.sin(s[3]), T, d, 1, p.linear, p.nonlinear, 1.0, 0.1, -0.2, 1.5, out)
         ref = remus.body_derivatives(s[:3], T, d)
         assert np.allclose(out[:3], ref, rtol=1e-12, atol=1e-12)
         assert math.isclose(out[4], s[0] * math.cos(s[3]) - s[1] * math.sin(s[3]) + 0.1)
@@ -81,11 +81,14 @@ def _circle(mode: int, p, T: float, delta: float, u0: float, t_end: float = 200.
     s = np.array([u0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
     k = [np.empty(7) for _ in range(4)]
     xs = []
+    def f(x, out):
+        _deriv(x, math.cos(x[3]), math.sin(x[3]), T, delta, mode, p.linear, p.nonlinear, 1.0, 0.0, 0.0, u0, out)
+
     for _ in range(int(t_end / dt)):
-        _deriv(s, T, delta, mode, p.linear, p.nonlinear, 1.0, 0.0, 0.0, u0, k[0])
-        _deriv(s + 0.5 * dt * k[0], T, delta, mode, p.linear, p.nonlinear, 1.0, 0.0, 0.0, u0, k[1])
-        _deriv(s + 0.5 * dt * k[1], T, delta, mode, p.linear, p.nonlinear, 1.0, 0.0, 0.0, u0, k[2])
-        _deriv(s + dt * k[2], T, delta, mode, p.linear, p.nonlinear, 1.0, 0.0, 0.0, u0, k[3])
+        f(s, k[0])
+        f(s + 0.5 * dt * k[0], k[1])
+        f(s + 0.5 * dt * k[1], k[2])
+        f(s + dt * k[2], k[3])
         s = s + dt / 6 * (k[0] + 2 * k[1] + 2 * k[2] + k[3])
         xs.append(s.copy())
     return np.array(xs)
