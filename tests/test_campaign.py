@@ -176,12 +176,13 @@ class _Interrupt(Exception):
 
 
 def _failing_after(n):
-    calls = {"n": 0}
+    """A batch function that crashes on every chunk after the first ``n`` chunks in task order
+    (of ``_camp()``: chunks of 3 runs, first case first), whichever thread runs it."""
+    first = (TWO_CASES[0].scenario, TWO_CASES[0].current)
 
     def fn(spec, controllers, scenario, current, seeds):
-        if calls["n"] >= n:
+        if (scenario, current) != first or seeds[0].spawn_key[-1] >= 3 * n:
             raise _Interrupt("simulated crash")
-        calls["n"] += 1
         return standin_batch(spec, controllers, scenario, current, seeds)
 
     return fn

@@ -24,7 +24,7 @@ import sys
 import uuid
 import warnings
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, ThreadPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from multiprocessing import get_context
@@ -308,13 +308,45 @@ class _LocalPool:
             pool, pending = self.submit_all(sorted(lost, key=lambda t: t.key))
 
 
+def in_process_threads() -> int:
+    """Task threads of the in-process executor: ``NUMBA_NUM_THREADS`` if set, else the usable
+    CPUs (what :mod:`lqgltr.mission.run` would give one batch)."""
+    env = os.environ.get("NUMBA_NUM_THREADS", "").strip()
+    if env.isdigit():
+        return max(1, int(env))
+    n = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return max(1, int(n or 1))
+
+
+def _iter_threads(batch_fn: BatchFn, jobs: Mapping[str, MissionJob], tasks: Sequence[Task],
+                  seed: int) -> Iterator[tuple[Task, dict[str, np.ndarray]]]:
+    """Finished chunks in task order, computed in this process on :func:`in_process_threads`
+    threads, one task per thread at a time, each batch with one kernel thread
+    (:func:`_worker_threads`): a batch's Python work (setup, metrics) overlaps the other
+    threads' kernels, which release the GIL, and the threads balance the chunks between them.
+    A task's numbers do not depend on the thread that runs it."""
+    n = min(in_process_threads(), len(tasks))
+    if n == 1:
+        yield from ((t, run_chunk(batch_fn, jobs[t.job], seed, t.start, t.stop)) for t in tasks)
+        return
+    with _worker_threads(n), ThreadPoolExecutor(n, thread_name_prefix="lqgltr-chunk") as pool:
+        futs = [pool.submit(run_chunk, batch_fn, jobs[t.job], seed, t.start, t.stop) for t in tasks]
+        try:
+            for t, fut in zip(tasks, futs, strict=True):
+                yield t, fut.result()
+        finally:
+            for fut in futs:  # an error (or the consumer stopped): start no further task
+                fut.cancel()
+
+
 def _iter_local(batch_fn: BatchFn, jobs: Mapping[str, MissionJob], tasks: Sequence[Task], seed: int,
                 workers: int, pools: list[_LocalPool]) -> Iterator[tuple[Task, dict[str, np.ndarray]]]:
     """Start the worker processes now (before any progress-bar thread) and return an iterator
     over finished chunks in completion order. The pool object is appended to ``pools`` (for
-    the statistics)."""
+    the statistics). One worker (or one task): the chunks run in this process
+    (:func:`_iter_threads`)."""
     if workers == 1 or len(tasks) == 1:
-        return ((t, run_chunk(batch_fn, jobs[t.job], seed, t.start, t.stop)) for t in tasks)
+        return _iter_threads(batch_fn, jobs, tasks, seed)
     import cloudpickle
 
     # python-control's StateSpace holds a lambda, which the standard pickle of
@@ -428,20 +460,30 @@ def execute(batch_fn: BatchFn, jobs: Sequence[MissionJob], *, runs: int | Mappin
         else:
             it = _iter_dask(batch_fn, job_map, todo, seed, scheduler, workers, timeout)
     bar = _progress_bar(total_runs, done_runs, progress, desc)
+    computed: dict[str, dict[str, np.ndarray]] = {}
     try:
         if todo:
-            for t, arrays in it:
-                store.save(t.key, (t.start, t.stop), arrays, meta=_meta(job_map[t.job], t))
-                bar.update(t.stop - t.start)
+            with contextlib.closing(it) if hasattr(it, "close") else contextlib.nullcontext():
+                for t, arrays in it:
+                    store.save(t.key, (t.start, t.stop), arrays, meta=_meta(job_map[t.job], t))
+                    computed[t.key] = _as_saved(arrays)
+                    bar.update(t.stop - t.start)
     finally:
         bar.close()
     results: dict[str, dict[str, np.ndarray]] = {}
     for job in jobs:
-        chunks = [store.load(t.key, (t.start, t.stop)) for t in tasks if t.job == job.key]
+        chunks = [computed[t.key] if t.key in computed else store.load(t.key, (t.start, t.stop))
+                  for t in tasks if t.job == job.key]
         results[job.key] = _concat(chunks)
     stats = ExecutionStats(len(todo), len(tasks) - len(todo), total_runs - done_runs, done_runs,
                            sum(p.replaced for p in pools))
     return results, stats
+
+
+def _as_saved(arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """A chunk's arrays as :meth:`ChunkStore.load` gives them back (``np.asarray`` each: the
+    ``.npz`` keeps dtype, shape and every bit), without reading the file again."""
+    return {k: np.asarray(v) for k, v in arrays.items()}
 
 
 def _meta(job: MissionJob, t: Task) -> dict[str, Any]:
