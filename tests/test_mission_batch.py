@@ -80,7 +80,7 @@ def test_batch_metrics_equal_the_plain_path(case, slots, threads, ctl, monkeypat
     on one or two kernel threads."""
     extra, scenario, current = CASES[case]
     spec = MissionSpec(**{**SMALL, **extra})
-    monkeypatch.setattr(R, "_CHUNK", slots)
+    monkeypatch.setattr(R, "_CHUNK", slots)  # 2: fewer slots than the threads want
     monkeypatch.setenv("NUMBA_NUM_THREADS", threads)
     got = run_batch(spec, ctl, scenario, current, SEEDS).metrics
     ref = _plain(spec, ctl, scenario, current, SEEDS)[5]

@@ -403,14 +403,19 @@ class _Slots:
 def _batch(spec, controllers, scenario, current, seeds, keep: bool):
     """Per-run metrics (and with ``keep`` trajectories) of the runs of ``seeds``, in run order.
 
-    The runs go through the kernel one by one on :func:`_threads` threads, in at most
-    :func:`_chunk_size` slots of outputs; the calling thread computes each run's metrics while
-    the kernel threads go on with the next runs (no number depends on that: runs share nothing).
+    The runs go through the kernel one by one on :func:`_threads` threads, in two slots of
+    outputs per thread (at most :func:`_chunk_size`); the calling thread computes each run's
+    metrics while the kernel threads go on with the next runs (no number depends on that: runs
+    share nothing).
     """
     seqs = run_seed_sequences(seeds)
     if not seqs:
         raise InputError("seeds", "must contain at least one seed")
-    n_slots = min(_chunk_size(spec, scenario, keep), len(seqs))
+    nt = _threads(len(seqs))
+    # slots: one per kernel thread and one more each to fill while the calling thread reads a run
+    # (a single slot without threads), at most what the memory budget allows; few slots also
+    # mean few fresh pages to fault in and a buffer that stays in cache
+    n_slots = min(_chunk_size(spec, scenario, keep), len(seqs), 2 * nt if nt > 1 else 1)
     su = _setup(spec, controllers, scenario)
     rec_every = round(spec.record_dt / spec.controller_period)
     n_rec = su.n_steps // rec_every + 1
@@ -428,7 +433,6 @@ def _batch(spec, controllers, scenario, current, seeds, keep: bool):
         sim(tm, pl, comps, fm, cu, nv, se, slots.runs, slots.out, k, k + 1)
 
     out_m, out_t = [], []
-    nt = _threads(len(seqs))
     with contextlib.ExitStack() as stack:
         pool = stack.enter_context(ThreadPoolExecutor(nt)) if nt > 1 else None
         futs: dict[int, Any] = {}
