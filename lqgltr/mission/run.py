@@ -241,7 +241,12 @@ def _simulate(spec: MissionSpec, ctl: MissionControllers, su: MissionSetup, x0: 
               states: np.ndarray, mines: np.ndarray, n_steps: int, rec_every: int,
               comps: L.Compensators | None = None, sim: Callable[..., None] | None = None) -> L.Outputs:
     """Allocate the outputs and run the kernel (``sim``, default :func:`kernel_simulate`), the
-    runs split over threads (no number depends on the split: runs share nothing)."""
+    runs split over threads (no number depends on the split: runs share nothing).
+
+    The plain path: every run at once, records NaN-filled for the whole horizon. Batches take
+    :func:`_batch` (reused slots, the same numbers); this one serves :func:`turning_radius`, the
+    kernel benchmarks and the tests that compare the two paths and the two kernels.
+    """
     R, V = x0.shape[0], x0.shape[1]
     comps = comps if comps is not None else _compensators(spec, ctl, V)
     n_rec = n_steps // rec_every + 1
@@ -366,13 +371,25 @@ def _trajectories(spec: MissionSpec, su: MissionSetup, out: L.Outputs, r: int, t
 
 
 def recorded_rows(t_done: float, Tc: float, n_steps: int, rec_every: int, n_rec: int) -> int:
-    """Rows of ``Outputs.rec`` the kernel wrote for a run that finished at ``t_done`` (NaN: ran
-    the whole horizon of ``n_steps`` controller periods of ``Tc``).
+    """Rows of ``Outputs.rec`` / ``Outputs.rec_run`` the kernel wrote for one run.
 
     The kernel records before the plant step of every ``rec_every``-th period and stops at the
     period in which the leader passes its last waypoint (``t_done = step * Tc``, before that
     period's record), so the rows written are ``0 .. ceil(steps / rec_every) - 1``; the rows
     after them keep whatever the buffer held (NaN in a fresh :func:`_simulate` buffer).
+
+    Parameters
+    ----------
+    t_done : float
+        The run's ``Outputs.t_done`` [s]; NaN when it ran the whole horizon.
+    Tc : float
+        Controller period [s] (``Timing.dt * Timing.substeps``).
+    n_steps, rec_every, n_rec : int
+        Horizon in controller periods, record interval in periods, rows of the record buffer.
+
+    Returns
+    -------
+    int
     """
     steps = n_steps if not math.isfinite(t_done) else int(round(t_done / Tc))
     return int(min(n_rec, -(-steps // rec_every)))
