@@ -28,7 +28,9 @@ import numpy as np
 
 from lqgltr import remus
 from lqgltr.mission import MissionSpec, kernel, native, run_batch, run_table1
-from lqgltr.mission import run as mission_run
+from lqgltr.mission import batch as mission_batch
+from lqgltr.mission import setup as mission_setup
+from lqgltr.mission import simulate as mission_simulate
 from lqgltr.mission.mines import mine_field
 from lqgltr.mission.reference import reference_controllers
 from lqgltr.mission.streams import run_seed_sequences, stream_states
@@ -70,15 +72,15 @@ def kernel_comparison(ctl, spec: MissionSpec, runs: int, repeat: int) -> None:
     if not native.available():
         print("compiled kernel not built (pip install . builds it): numba kernel only")
         return
-    su = mission_run._setup(spec, ctl, "multi_swap")
+    su = mission_batch.scenario_setup(spec, ctl, "multi_swap")
     seqs = run_seed_sequences(list(range(runs)))
     mines = mine_field(spec, seqs)
-    x0 = np.repeat(mission_run._initial_state(spec, su, su.path.follower_side[0])[None], runs, axis=0)
+    x0 = np.repeat(mission_setup.initial_state(spec, su, su.path.follower_side[0])[None], runs, axis=0)
     rec_every = round(spec.record_dt / spec.controller_period)
 
     def go(sim):
         t0 = time.perf_counter()
-        out = mission_run._simulate(spec, ctl, su, x0, True, stream_states(seqs), mines, su.n_steps, rec_every, sim=sim)
+        out = mission_simulate.simulate_runs(spec, ctl, su, x0, True, stream_states(seqs), mines, su.n_steps, rec_every, sim=sim)
         return time.perf_counter() - t0, out
 
     sims = {"numba": kernel.simulate, "compiled": native.simulate}

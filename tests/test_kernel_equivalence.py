@@ -21,7 +21,9 @@ import numpy as np
 import pytest
 
 from lqgltr.mission import MissionSpec, kernel, native
-from lqgltr.mission import run as R
+from lqgltr.mission import batch as B
+from lqgltr.mission import setup as S
+from lqgltr.mission import simulate as K
 from lqgltr.mission.mines import mine_field
 from lqgltr.mission.reference import reference_controllers
 from lqgltr.mission.streams import run_seed_sequences, stream_states
@@ -54,15 +56,15 @@ def ctl():
 
 def _both(spec: MissionSpec, ctl, scenario: str, current: bool, seeds, lib):
     """Run the same batch through both kernels; return both Outputs and both final rng states."""
-    su = R._setup(spec, ctl, scenario)
+    su = B.scenario_setup(spec, ctl, scenario)
     rec_every = round(spec.record_dt / spec.controller_period)
-    x0 = np.repeat(R._initial_state(spec, su, su.path.follower_side[0])[None], len(seeds), axis=0)
+    x0 = np.repeat(S.initial_state(spec, su, su.path.follower_side[0])[None], len(seeds), axis=0)
     seqs = run_seed_sequences(seeds)
     mines = mine_field(spec, seqs)
     res = []
     for sim in (kernel.simulate, lambda *a: native.simulate(*a, lib=lib)):
         states = stream_states(seqs)
-        out = R._simulate(spec, ctl, su, x0, current, states, mines, su.n_steps, rec_every, sim=sim)
+        out = K.simulate_runs(spec, ctl, su, x0, current, states, mines, su.n_steps, rec_every, sim=sim)
         res.append((out, states))
     return res
 

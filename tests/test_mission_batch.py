@@ -2,7 +2,7 @@
 
 ``run_batch`` / ``run_mission`` put the runs through the kernel one by one in reused output
 slots, on several threads, and read only the record rows the kernel wrote
-(:func:`lqgltr.mission.run.recorded_rows`); the plain path (:func:`lqgltr.mission.run._simulate`)
+(:func:`lqgltr.mission.batch.recorded_rows`); the plain path (:func:`lqgltr.mission.simulate.simulate_runs`)
 simulates all runs at once into NaN-filled outputs. The per-run metrics and trajectories of the
 two are the same, bit for bit, with and without slot reuse and threads. The EKF's Joseph update
 that leaves out the zero terms equals the full sums it replaced, also with non-finite entries.
@@ -19,8 +19,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from lqgltr.mission import MissionSpec, kernel, native, run_batch, run_mission
+from lqgltr.mission import batch as B
 from lqgltr.mission import layout as L
-from lqgltr.mission import run as R
+from lqgltr.mission import setup as S
+from lqgltr.mission import simulate as K
 from lqgltr.mission.metrics import batch_metrics
 from lqgltr.mission.mines import mine_field
 from lqgltr.mission.reference import reference_controllers
@@ -37,13 +39,13 @@ def ctl():
 
 def _plain(spec: MissionSpec, ctl, scenario: str, current: bool, seeds):
     """Every run at once into NaN-filled outputs (the path the batch path replaced)."""
-    spec = R._check(spec, ctl, scenario, current)
-    su = R._setup(spec, ctl, scenario)
+    spec = S.check_inputs(spec, ctl, scenario, current)
+    su = B.scenario_setup(spec, ctl, scenario)
     rec_every = round(spec.record_dt / spec.controller_period)
     seqs = run_seed_sequences(seeds)
-    x0 = np.repeat(R._initial_state(spec, su, su.path.follower_side[0])[None], len(seqs), axis=0)
+    x0 = np.repeat(S.initial_state(spec, su, su.path.follower_side[0])[None], len(seqs), axis=0)
     mines = mine_field(spec, seqs)
-    out = R._simulate(spec, ctl, su, x0, current, stream_states(seqs), mines, su.n_steps, rec_every)
+    out = K.simulate_runs(spec, ctl, su, x0, current, stream_states(seqs), mines, su.n_steps, rec_every)
     t = np.arange(out.rec.shape[1]) * spec.record_dt
     ms = batch_metrics(out, t, su.path, su.lat_off, spec)
     for m in ms:
@@ -65,7 +67,7 @@ def test_recorded_rows_are_the_rows_the_kernel_wrote(case, ctl):
     spec, su, out, _, _, _, rec_every = _plain(MissionSpec(**{**SMALL, **extra}), ctl, scenario, current, SEEDS[:3])
     Tc = spec.dt * spec.substeps
     for r in range(out.rec.shape[0]):
-        rows = R.recorded_rows(float(out.t_done[r]), Tc, su.n_steps, rec_every, out.rec.shape[1])
+        rows = B.recorded_rows(float(out.t_done[r]), Tc, su.n_steps, rec_every, out.rec.shape[1])
         assert rows >= 1
         assert np.isfinite(out.rec[r, :rows]).all() and np.isfinite(out.rec_run[r, :rows]).all()
         assert np.isnan(out.rec[r, rows:]).all() and np.isnan(out.rec_run[r, rows:]).all()
@@ -80,7 +82,7 @@ def test_batch_metrics_equal_the_plain_path(case, slots, threads, ctl, monkeypat
     on one or two kernel threads."""
     extra, scenario, current = CASES[case]
     spec = MissionSpec(**{**SMALL, **extra})
-    monkeypatch.setattr(R, "_CHUNK", slots)  # 2: fewer slots than the threads want
+    monkeypatch.setattr(B, "MAX_SLOTS", slots)  # 2: fewer slots than the threads want
     monkeypatch.setenv("NUMBA_NUM_THREADS", threads)
     got = run_batch(spec, ctl, scenario, current, SEEDS).metrics
     ref = _plain(spec, ctl, scenario, current, SEEDS)[5]
@@ -91,7 +93,7 @@ def test_mission_trajectories_equal_the_plain_path(ctl):
     spec = MissionSpec(**SMALL)
     got = run_mission(spec, ctl, "multi_swap", True, 11)
     spec, su, out, t, mines, ms, _ = _plain(spec, ctl, "multi_swap", True, [11])
-    ref = R._trajectories(spec, su, out, 0, t, mines)
+    ref = B.run_trajectories(spec, su, out, 0, t, mines)
     assert pickle.dumps(got.metrics) == pickle.dumps(ms[0])
     assert got.trajectories.keys() == ref.keys()
     for k, v in ref.items():

@@ -19,10 +19,11 @@ from pydantic import ValidationError
 from lqgltr.errors import InputError, ResourceLimitError
 from lqgltr.mission import MissionSpec, discretize_compensator, run_mission
 from lqgltr.mission import layout as L
+from lqgltr.mission.batch import scenario_setup
 from lqgltr.mission.config import MEMORY_LIMIT_ENV, RESOURCE_ERROR_TYPE, memory_limit_mb
 from lqgltr.mission.controller import MissionControllers
 from lqgltr.mission.reference import reference_controllers
-from lqgltr.mission.run import MissionSetup, _setup
+from lqgltr.mission.setup import MissionSetup
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = {"field_length": 60.0, "field_width": 270.0, "mine_count": 5, "time_limit": 2000.0}
@@ -48,12 +49,12 @@ def test_recorded_columns_are_one_list_read_by_name(ctl):
 
 
 def test_setup_is_a_named_structure(ctl):
-    su = _setup(MissionSpec(**SMALL, acceptance_radius=5.0), ctl, "multi")
+    su = scenario_setup(MissionSpec(**SMALL, acceptance_radius=5.0), ctl, "multi")
     assert isinstance(su, MissionSetup)
     assert su.V == 3 and list(su.ref) == [-1, 0, 0] and list(su.depth) == [0, 1, 1]
     fm = su.formation(MissionSpec(**SMALL))
     assert isinstance(fm, L.Formation) and np.array_equal(fm.lat_off, [0.0, 45.0, 90.0])
-    adj = _setup(MissionSpec(**SMALL, acceptance_radius=5.0, follower_reference="adjacent"), ctl, "multi")
+    adj = scenario_setup(MissionSpec(**SMALL, acceptance_radius=5.0, follower_reference="adjacent"), ctl, "multi")
     assert list(adj.ref) == [-1, 0, 1] and list(adj.depth) == [0, 1, 2]
     assert np.array_equal(adj.formation(MissionSpec(**SMALL)).lat_off, [0.0, 45.0, 45.0])
 

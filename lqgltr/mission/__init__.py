@@ -29,7 +29,7 @@ _LAZY = {
     "run_batch": "lqgltr.mission.run",
     "run_mission": "lqgltr.mission.run",
     "run_table1": "lqgltr.mission.run",
-    "turning_radius": "lqgltr.mission.run",
+    "turning_radius": "lqgltr.mission.simulate",
 }
 
 __all__ = sorted(_LAZY)  # noqa: PLE0605 - from the lazy map

@@ -2,7 +2,7 @@
 
 The kernel (:mod:`lqgltr.mission.kernel`) takes nine named tuples instead of 52 positional
 arguments, so a swapped pair of floats is a wrong *name* in the builder
-(:func:`lqgltr.mission.run._kernel_inputs`), not a silent mix-up. Numba compiles a
+(:func:`lqgltr.mission.setup.kernel_args`), not a silent mix-up. Numba compiles a
 ``NamedTuple`` argument as a record of typed fields; each field's Python type is fixed by the
 builder (``int``, ``float``, ``bool``, float64/int64/uint64 arrays), so one signature is compiled
 and cached. (Compile cost measured against positional arguments: see docs/mission.md,

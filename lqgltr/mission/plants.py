@@ -16,7 +16,8 @@ import numpy as np
 
 from lqgltr.mission.config import MissionSpec
 from lqgltr.mission.controller import MissionControllers
-from lqgltr.mission.run import Table1Result, _check, run_table1
+from lqgltr.mission.run import Table1Result, run_table1
+from lqgltr.mission.setup import check_inputs
 
 __all__ = ["PlantComparison", "counterpart_spec", "run_table1_both"]
 
@@ -99,7 +100,7 @@ def run_table1_both(spec: MissionSpec, controllers: MissionControllers,
     -------
     PlantComparison
     """
-    spec = _check(spec, controllers, "single", False)
+    spec = check_inputs(spec, controllers, "single", False)
     if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer, np.random.SeedSequence)):
         raise ValueError(f"seed: must be an int >= 0 or a SeedSequence, got {seed!r}")
     other = counterpart_spec(spec)
