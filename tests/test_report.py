@@ -404,3 +404,83 @@ def test_figure_workers_from_the_environment(monkeypatch):
             _figure_workers(15)
     monkeypatch.delenv(FIGURE_WORKERS_ENV)
     assert 1 <= _figure_workers(15) <= 4
+
+
+def test_pdf_laid_out_while_figures_are_drawn_has_the_bytes_of_a_serial_build(small, tmp_path, monkeypatch):
+    """Issue 14: with worker processes the PDF is laid out while the figures are drawn (white
+    placeholders of the PNGs' size, replaced before the PDF is written); every file has the bytes
+    of a build that draws everything first in one process."""
+    from lqgltr.report import pdf as PDF
+    from lqgltr.report import provenance as P
+    from lqgltr.report.build import FIGURE_WORKERS_ENV
+
+    cfg, design = small
+    monkeypatch.setattr(P, "git_commit", lambda path=None: "0" * 40)
+    swapped = []
+    real_put = PDF._put_images
+    monkeypatch.setattr(PDF, "_put_images", lambda *a: swapped.append(real_put(*a)) or swapped[-1])
+    with_pdf = cfg.model_copy(update={"report": ReportSpec(pdf=True, title="LV column")})
+    built = {}
+    for workers in ("1", "2", "3"):
+        monkeypatch.setenv(FIGURE_WORKERS_ENV, workers)
+        art = build_report(with_pdf, tmp_path / workers, design=design)
+        built[workers] = {str(p): (art.out_dir / p).read_bytes() for p in art if p.name != "environment.json"}
+    assert swapped == [True, True]  # the two pooled builds kept their layout (no second one)
+    assert built["1"] == built["2"] == built["3"]
+    assert b"lqgltr-placeholder" not in built["2"]["report.pdf"]
+
+
+def test_pending_images_fall_back_to_a_second_layout_when_a_size_is_wrong(tmp_path):
+    """A figure whose PNG is not the announced size is not squeezed into the placeholder's box:
+    the document is laid out again with the real images (same bytes as printing them directly)."""
+    from PIL import Image
+
+    from lqgltr.report import pdf as PDF
+
+    def png(w: int, h: int, color: tuple[int, int, int]) -> bytes:
+        import io
+
+        buf = io.BytesIO()
+        Image.new("RGB", (w, h), color).save(buf, format="PNG")
+        return buf.getvalue()
+
+    url = PDF.figure_url("f1")
+    html = f'<html><body><p>x</p><img src="{url}" style="width: 50%"></body></html>'
+    real = {url: png(40, 20, (200, 10, 10))}
+    direct = PDF.pdf_bytes(html, base_url=tmp_path, images=real)
+    for sizes in ({url: (40, 20)}, {url: (30, 20)}):
+        assert PDF.pdf_bytes(html, base_url=tmp_path, pending=PDF.PendingImages(sizes, lambda: real)) == direct
+    assert PDF.pdf_bytes(html, base_url=tmp_path, images={url: png(30, 20, (200, 10, 10))}) != direct
+    with pytest.raises(ValueError, match="^pending:"):
+        PDF.pdf_bytes(html, base_url=tmp_path, images=real, pending=PDF.PendingImages({}, dict))
+    with pytest.raises(ValueError, match="^fig_id:"):
+        PDF.figure_url("../x")
+
+
+def test_figure_size_draws_nothing_and_png_is_opaque_rgb(monkeypatch):
+    """The PDF's layout gets each figure's size without drawing it; the PNG is RGB with the
+    pixels of matplotlib's RGBA rendering (the figures are opaque)."""
+    import io
+
+    import matplotlib.figure
+    from PIL import Image
+
+    w = np.logspace(-2, 2, 40)
+    draw = lambda: FD.fig_recovery(w, np.c_[1 / w, 0.5 / w], np.c_[1 / w, 0.4 / w], title="t", rho=1.0)  # noqa: E731
+    with monkeypatch.context() as m:
+        m.setattr(matplotlib.figure.Figure, "add_subplot", lambda *a, **k: pytest.fail("figure_size drew"))
+        assert F.figure_size(draw) == (6.4, 3.3)
+    import matplotlib
+
+    fig = draw()
+    F.figure_to_svg(fig, "f")
+    fig.set_layout_engine("none")  # as the figure step does: the SVG's layout, kept
+    data = F.figure_to_png(fig, dpi=100)
+    im = Image.open(io.BytesIO(data))
+    assert im.mode == "RGB" and im.size == (640, 330) and "Software" not in im.info
+    rgba = io.BytesIO()
+    with matplotlib.rc_context(F.RC):
+        fig.savefig(rgba, format="png", dpi=100)  # matplotlib's own PNG of the same figure
+    ref = np.asarray(Image.open(rgba))
+    assert ref[..., 3].min() == 255 and np.array_equal(np.asarray(im), ref[..., :3])
+    assert F.figure_to_png(fig, dpi=100) == data

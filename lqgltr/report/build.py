@@ -17,10 +17,7 @@ report exactly as it was.
 
 from __future__ import annotations
 
-import base64
-import concurrent.futures
 import json
-import multiprocessing
 import os
 import re
 from collections.abc import Iterator, Mapping, Sequence
@@ -40,7 +37,14 @@ from lqgltr.report import context as C
 from lqgltr.report.config import ReportSpec
 from lqgltr.report.design_view import design_section, figure_letter
 from lqgltr.report.fidelity_view import fidelity_section
-from lqgltr.report.figures import figure_to_png, figure_to_svg
+from lqgltr.report.figure_step import (  # noqa: F401 (FIGURE_WORKERS_*, _figure_workers: the step's settings, here too)
+    FIGURE_WORKERS_ENV,
+    FIGURE_WORKERS_MAX,
+    PDF_DPI,
+    FigureStep,
+    _figure_workers,
+    draw_figures,
+)
 from lqgltr.report.margins_compact import (
     MARGIN_SWEEP_POINTS,
     compact_margins_table,
@@ -48,7 +52,7 @@ from lqgltr.report.margins_compact import (
     plant_margin_sweep,
 )
 from lqgltr.report.mission_view import mission_section
-from lqgltr.report.pdf import write_pdf
+from lqgltr.report.pdf import figure_url, write_pdf
 from lqgltr.report.provenance import environment, provenance, study_path
 
 __all__ = ["CSS", "TEMPLATE", "ReportArtifacts", "build_report", "draw_figures", "render_html", "resolve_template_dir",
@@ -68,8 +72,6 @@ RESULTS_CLEAN = 1e-12
 #: The machine side of the run (versions, BLAS), beside the report; git ignores it and the drift
 #: gate does not compare it (:func:`lqgltr.report.provenance.environment`).
 ENVIRONMENT_FILE = "environment.json"
-#: Resolution of the PNG figures of the PDF [dots per inch] (the figures are 6.4 in wide).
-PDF_DPI = 200
 
 
 @dataclass(frozen=True)
@@ -196,12 +198,6 @@ def resolve_template_dir(cfg: Any, config_path: str | os.PathLike[str] | None = 
 def _css(env) -> str:
     source, _, _ = env.loader.get_source(env, CSS)
     return source
-
-
-def _inline_svg(svg: str) -> str:
-    """Strip the XML prolog and size attributes so the SVG scales with its container."""
-    body = svg[svg.index("<svg"):]
-    return re.sub(r'^<svg([^>]*?) width="[^"]*" height="[^"]*"', r"<svg\1", body, count=1)
 
 
 def render_html(context: Mapping[str, Any], *, template_dir: Path | None = None,
@@ -417,14 +413,24 @@ def _build_report(cfg: Any, out_dir: Any, *args: Any, design: Any, simulation: A
     camp = _load_campaign(campaign, cfg, Path(existing) if existing is not None else Path(out_dir))
     fid = _load_fidelity(fidelity, Path(existing) if existing is not None else Path(out_dir))
 
-    context, results = make_context(cfg, design, simulation, camp, rspec=rspec, template_dir=tdir,
-                                    config_path=config_path, counterpart=counterpart_simulation, fidelity=fid)
+    context, results, specs = _context(cfg, design, simulation, camp, rspec=rspec, template_dir=tdir,
+                                       config_path=config_path, counterpart=counterpart_simulation, fidelity=fid)
     final = Path(out_dir)
-    with atomic_output_dir(final) as stage:
+    # the figures are drawn in worker processes (FigureStep) while this process lays the PDF out
+    # (write_pdf's ``pending``: the layout needs only each PNG's size); the HTML waits for the SVGs
+    with FigureStep(specs, png=rspec.pdf) as step, atomic_output_dir(final) as stage:
+        if rspec.pdf:
+            # The PDF is printed from the same template, with the figures as PNG images (see _linked).
+            linked = render_html(_linked(context, specs), template_dir=tdir, template_field=tfield)
+            if step.in_workers:
+                write_pdf(linked, stage / "report.pdf", base_url=stage, pending=step.pending())
+            else:
+                write_pdf(linked, stage / "report.pdf", base_url=stage, images=step.png_images())
+        context["figures"] = step.result()
         fig_paths = []
         (stage / "figures").mkdir()
-        for fid, f in context["figures"].items():
-            p = atomic_write_text(stage / "figures" / f"{fid}.svg", f["_svg_file"])
+        for fig_id, f in context["figures"].items():
+            p = atomic_write_text(stage / "figures" / f"{fig_id}.svg", f["_svg_file"])
             fig_paths.append(Path("figures") / p.name)
             if rspec.figures == "files":
                 f["svg"] = None
@@ -432,10 +438,6 @@ def _build_report(cfg: Any, out_dir: Any, *args: Any, design: Any, simulation: A
         atomic_write_text(stage / "report.html", html)
         atomic_write_text(stage / "results.json", dumps_json(results, digits=RESULTS_DIGITS, clean=RESULTS_CLEAN))
         atomic_write_text(stage / ENVIRONMENT_FILE, dumps_json(environment(config_path)))
-        if rspec.pdf:
-            # The PDF is printed from the same template, with the figures as PNG images (see _linked).
-            linked = render_html(_linked(context), template_dir=tdir, template_field=tfield)
-            write_pdf(linked, stage / "report.pdf", base_url=stage)
     return ReportArtifacts(
         out_dir=final,
         html=final / "report.html",
@@ -447,21 +449,18 @@ def _build_report(cfg: Any, out_dir: Any, *args: Any, design: Any, simulation: A
     )
 
 
-def _linked(context: Mapping[str, Any]) -> dict[str, Any]:
-    """The context for the PDF: every figure referenced instead of inlined, as its PNG rendering
-    (a ``data:`` URI) when there is one, else as its SVG file.
+def _linked(context: Mapping[str, Any], specs: Sequence[C.ReportFigure]) -> dict[str, Any]:
+    """The context for the PDF: every figure of ``specs`` referenced as its PNG rendering
+    (:func:`lqgltr.report.pdf.figure_url`, served by :func:`lqgltr.report.pdf.pdf_bytes`) instead
+    of inlined; needs no drawn figure.
 
     WeasyPrint draws an SVG with its own pure-Python renderer, coordinate by coordinate (about 1 s
     per figure of this report on a quiet 2-core machine, most of the PDF's time); a PNG is placed
     as an image. The HTML keeps the SVGs.
     """
     ctx = dict(context)
-    figs = {}
-    for k, f in context["figures"].items():
-        png = f.get("_png")
-        uri = "data:image/png;base64," + base64.b64encode(png).decode("ascii") if png else f["file"]
-        figs[k] = {**f, "svg": None, "file": uri}
-    ctx["figures"] = figs
+    ctx["figures"] = {f.id: {"id": f.id, "number": f.number, "title": f.title, "caption": f.caption, "svg": None,
+                             "file": figure_url(f.id)} for f in specs}
     return ctx
 
 
@@ -490,82 +489,6 @@ def compact_margins(dctx: dict[str, Any], design: Any) -> None:
         fig_margin_sweep, (sweeps,)))
 
 
-#: Most processes the figure step draws in (figures are independent; see :func:`draw_figures`).
-FIGURE_WORKERS_MAX = 4
-
-
-def _draw_one(spec: C.ReportFigure, png: bool) -> tuple[str, bytes | None]:
-    """Draw one figure spec; return its SVG document and (for the PDF) its PNG bytes."""
-    fig = spec.render()
-    svg = figure_to_svg(fig, spec.id)
-    data = None
-    if png:
-        # the SVG draw ran the constrained layout; keep its positions for the PNG (the layout is
-        # in figure fractions and points, independent of the dpi) instead of solving it again,
-        # which is half of a figure's drawing time
-        fig.set_layout_engine("none")
-        data = figure_to_png(fig, dpi=PDF_DPI)
-    fig.clear()
-    return svg, data
-
-
-#: Environment variable that sets the figure step's processes (a positive integer); ``1`` draws
-#: every figure in the calling process, for a machine whose cores are already busy (CI runs the
-#: test suite on both cores, ``.ci/run``).
-FIGURE_WORKERS_ENV = "LQGLTR_FIGURE_WORKERS"
-
-
-def _figure_workers(count: int) -> int:
-    env = os.environ.get(FIGURE_WORKERS_ENV, "").strip()
-    if env:
-        if not env.isdigit() or int(env) < 1:
-            raise InputError(FIGURE_WORKERS_ENV, f"expected a positive integer, got {env!r}")
-        return max(1, min(count, int(env)))
-    try:
-        cpus = len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        cpus = os.cpu_count() or 1
-    return max(1, min(count, cpus, FIGURE_WORKERS_MAX))
-
-
-def draw_figures(specs: Sequence[C.ReportFigure], *, png: bool, workers: int | None = None) -> dict[str, dict[str, Any]]:
-    """The report's figure step: draw every figure spec and serialize it (SVG, and PNG for the PDF).
-
-    Parameters
-    ----------
-    specs : sequence of ReportFigure
-        The figures of the context, in document order (:meth:`ReportFigure.render` draws one).
-    png : bool
-        Also render each figure to PNG (:data:`PDF_DPI`), for the PDF.
-    workers : int, optional
-        Processes to draw in (default: the environment variable :data:`FIGURE_WORKERS_ENV` if set,
-        else the usable cores, at most :data:`FIGURE_WORKERS_MAX`).
-        Each figure is drawn whole in one process from its spec alone, so the bytes do not depend
-        on the number of workers; with 1 (or one figure) everything is drawn here. Worker
-        processes are forked (POSIX), so they start with this process's imports.
-
-    Returns
-    -------
-    dict
-        Figure id -> ``{"id", "number", "title", "caption", "svg"`` (inlined markup)``, "file",
-        "_svg_file"`` (the SVG document)``, "_png"}``, in document order.
-    """
-    specs = list(specs)
-    if workers is None:
-        workers = _figure_workers(len(specs))
-    if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
-        raise InputError("workers", f"expected a positive integer, got {workers!r}")
-    if workers > 1 and len(specs) > 1 and "fork" in multiprocessing.get_all_start_methods():
-        ctx = multiprocessing.get_context("fork")
-        with concurrent.futures.ProcessPoolExecutor(max_workers=min(workers, len(specs)), mp_context=ctx) as pool:
-            drawn = list(pool.map(_draw_one, specs, [png] * len(specs)))
-    else:
-        drawn = [_draw_one(f, png) for f in specs]
-    return {f.id: {"id": f.id, "number": f.number, "title": f.title, "caption": f.caption, "svg": _inline_svg(svg),
-                   "file": f"figures/{f.id}.svg", "_svg_file": svg, "_png": data}
-            for f, (svg, data) in zip(specs, drawn)}
-
-
 def _has_mission(cfg: Any, design: Any) -> bool:
     """A study has a mission when it has a ``mission:`` section (plant names mean nothing here)."""
     return getattr(cfg, "mission", None) is not None
@@ -588,6 +511,26 @@ def make_context(
     ``counterpart``: Table 1 on the other plant (see :func:`build_report`), or None.
     ``fidelity``: content of ``fidelity.json`` (``lqgltr calibrate``), or None.
     """
+    ctx, results, specs = _context(cfg, design, simulation, campaign, rspec=rspec, template_dir=template_dir,
+                                   config_path=config_path, counterpart=counterpart, fidelity=fidelity)
+    ctx["figures"] = draw_figures(specs, png=rspec.pdf)
+    return ctx, results
+
+
+def _context(
+    cfg: Any,
+    design: Any,
+    simulation: Any,
+    campaign: Mapping[str, Any] | None,
+    *,
+    rspec: Any,
+    template_dir: Path | None,
+    config_path: str | os.PathLike[str] | None,
+    counterpart: Any,
+    fidelity: Mapping[str, Any] | None,
+) -> tuple[dict[str, Any], dict[str, Any], list[C.ReportFigure]]:
+    """:func:`make_context` without the figure step: the context (no ``figures`` yet), the
+    ``results.json`` content and the figure specs, in document order."""
     cmd_cfg = study_path(config_path) if config_path is not None else f"studies/{cfg.name}.yaml"
     prov = provenance(cfg, seed=cfg.seed, command=f"lqgltr report {cmd_cfg} --out reports/{cfg.name}",
                       config_path=config_path,
@@ -601,7 +544,7 @@ def make_context(
                                counterpart=counterpart, seed=cfg.seed)
     env = _environment(template_dir)
     ctx = C.assemble(cfg=cfg, design=design, design_ctx=dctx, mission_ctx=mctx, provenance=prov, css=_css(env))
-    ctx["figures"] = draw_figures(ctx.pop("figure_list"), png=rspec.pdf)
+    specs = list(ctx.pop("figure_list"))
     results: dict[str, Any] = {
         "study": cfg.name,
         "design": dctx["results"],
@@ -615,4 +558,4 @@ def make_context(
         fctx = fidelity_section(fidelity, design, stale=fidelity.get("study_digest") != study_digest(cfg))
         ctx["fidelity"] = fctx  # unnumbered sections: the verdict above the summary, its tables after the claims
         results.update(fctx["results"])  # claims with intervals and status, calibration, attribution
-    return ctx, results
+    return ctx, results, specs

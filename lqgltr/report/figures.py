@@ -20,12 +20,15 @@ never touch a global figure manager or a GUI backend.
 
 from __future__ import annotations
 
+import contextvars
 import io
 import re
+from collections.abc import Callable
 
 from matplotlib.figure import Figure
 
-__all__ = ["RC", "SVG_METADATA", "VEHICLE_COLORS", "VEHICLE_STYLES", "figure_to_png", "figure_to_svg", "new_figure"]
+__all__ = ["RC", "SVG_METADATA", "VEHICLE_COLORS", "VEHICLE_STYLES", "figure_size", "figure_to_png", "figure_to_svg",
+           "new_figure"]
 
 #: rcParams applied while a figure is drawn and saved. ``svg.hashsalt`` makes the ids of clip
 #: paths and glyphs a function of the content only (matplotlib otherwise salts them with a
@@ -61,13 +64,47 @@ VEHICLE_COLORS = ["#1f4e79", "#c0504d", "#4f8f3a", "#8064a2", "#f39c12"]
 _WIDTH = 6.4  # inches: A4 text width of the print stylesheet
 
 
+class _Sized(BaseException):
+    """Raised by :func:`new_figure` under :func:`figure_size`: the figure's size, nothing drawn."""
+
+    def __init__(self, width: float, height: float):
+        super().__init__(width, height)
+        self.size = (width, height)
+
+
+_SIZE_ONLY = contextvars.ContextVar("lqgltr_report_figure_size_only", default=False)
+
+
 def new_figure(height: float = 3.4, width: float = _WIDTH) -> Figure:
     """An empty constrained-layout figure created under :data:`RC` (``width`` x ``height`` inches)."""
     import matplotlib
 
+    if _SIZE_ONLY.get():
+        raise _Sized(width, height)
+
     with matplotlib.rc_context(RC):
         fig = Figure(figsize=(width, height), layout="constrained")
     return fig
+
+
+def figure_size(draw: Callable[[], Figure]) -> tuple[float, float]:
+    """The size ``(width, height)`` [in] of the figure ``draw()`` makes, without drawing it.
+
+    A figure function fixes its size when it calls :func:`new_figure`, before it adds any axes;
+    here that call stops it (the PDF's layout needs the figures' sizes before they are drawn,
+    :class:`lqgltr.report.figure_step.FigureStep`). A function that makes its figure otherwise
+    runs to the end, and the size is read from its figure.
+    """
+    token = _SIZE_ONLY.set(True)
+    try:
+        fig = draw()
+    except _Sized as sized:
+        return sized.size
+    finally:
+        _SIZE_ONLY.reset(token)
+    w, h = fig.get_size_inches()
+    fig.clear()
+    return float(w), float(h)
 
 
 def figure_to_svg(fig: Figure, fig_id: str) -> str:
@@ -104,7 +141,12 @@ def figure_to_svg(fig: Figure, fig_id: str) -> str:
 
 
 def figure_to_png(fig: Figure, *, dpi: int = 200) -> bytes:
-    """Render ``fig`` to deterministic PNG bytes (no ``Software`` text chunk), for the PDF.
+    """Render ``fig`` to deterministic PNG bytes, for the PDF: 8-bit RGB, no ``Software`` text chunk.
+
+    The figures are opaque (white face), so the PNG has no alpha channel (a pixel that is not
+    opaque is composited on white first): WeasyPrint would otherwise split the alpha channel off
+    into a soft mask and re-encode both. The PNG is compressed lightly (zlib level 1): WeasyPrint
+    decodes it and compresses the pixels itself, so the PDF does not depend on this level.
 
     Parameters
     ----------
@@ -113,10 +155,18 @@ def figure_to_png(fig: Figure, *, dpi: int = 200) -> bytes:
         Resolution [dots per inch], 50 ... 600.
     """
     import matplotlib
+    from PIL import Image
 
     if not isinstance(dpi, int) or isinstance(dpi, bool) or not 50 <= dpi <= 600:
         raise ValueError(f"dpi: must be an integer in 50 ... 600, got {dpi!r}")
-    buf = io.BytesIO()
+    raw = io.BytesIO()
     with matplotlib.rc_context(RC):
-        fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
+        fig.savefig(raw, format="rgba", dpi=dpi)
+    w, h = fig.get_size_inches()
+    size = (int(w * dpi), int(h * dpi))  # the Agg canvas's size (truncated)
+    rgba = Image.frombuffer("RGBA", size, raw.getbuffer(), "raw", "RGBA", 0, 1)
+    if rgba.getextrema()[3][0] < 255:
+        rgba = Image.alpha_composite(Image.new("RGBA", size, (255, 255, 255, 255)), rgba)
+    buf = io.BytesIO()
+    rgba.convert("RGB").save(buf, format="PNG", compress_level=1)
     return buf.getvalue()

@@ -24,19 +24,29 @@ the layout from its Pango: the byte-for-byte claim is for machines of the same k
 from __future__ import annotations
 
 import contextlib
+import io
 import logging
 import os
-from collections.abc import Iterator
+import re
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from lqgltr._io import atomic_write_bytes
 
-__all__ = ["PDF_IDENTIFIER", "SOURCE_DATE_EPOCH", "pdf_bytes", "write_pdf"]
+__all__ = ["FIGURE_URL", "PDF_IDENTIFIER", "SOURCE_DATE_EPOCH", "PendingImages", "figure_url", "pdf_bytes", "write_pdf"]
 
 #: The PDF's fixed ``/ID`` (WeasyPrint's ``pdf_identifier``).
 PDF_IDENTIFIER = b"lqgltr-design-report"
 #: The time stamp fontTools writes into each embedded font subset (seconds since 1970).
 SOURCE_DATE_EPOCH = "0"
+
+#: URL scheme of the report's figures in the HTML printed to PDF (``lqgltr-figure:<figure id>``): the
+#: PNG bytes come from :func:`pdf_bytes`'s ``images``/``pending``, not from a file or a ``data:`` URI,
+#: so the PDF does not depend on where the report is staged, and a figure may still be being
+#: drawn while WeasyPrint lays the document out.
+FIGURE_URL = "lqgltr-figure:"
 
 #: WeasyPrint's message when it subsets with fontTools: expected here, not a warning to the user.
 _FONTTOOLS_NOTICE = "Using fontTools instead of HarfBuzz-Subset"
@@ -78,7 +88,88 @@ def _fonttools_subsetting() -> Iterator[bool]:
         log.removeFilter(notice)
 
 
-def pdf_bytes(html: str, *, base_url: str | Path) -> bytes:
+def figure_url(fig_id: str) -> str:
+    """The URL under which the PDF's HTML references the PNG of figure ``fig_id`` (:data:`FIGURE_URL`)."""
+    if not isinstance(fig_id, str) or not re.fullmatch(r"[A-Za-z][A-Za-z0-9_-]*", fig_id):
+        raise ValueError(f"fig_id: must be a letter followed by letters, digits, - or _, got {fig_id!r}")
+    return FIGURE_URL + fig_id
+
+
+@dataclass(frozen=True)
+class PendingImages:
+    """PNG images of the document that may still be being drawn (in other processes).
+
+    Attributes
+    ----------
+    sizes : mapping
+        URL (:func:`figure_url`) -> ``(width, height)`` in pixels of its PNG (RGB, 8 bits, as
+        :func:`lqgltr.report.figures.figure_to_png` writes).
+    fetch : callable
+        ``fetch()`` waits for every image and returns URL -> PNG bytes.
+    """
+
+    sizes: Mapping[str, tuple[int, int]]
+    fetch: Callable[[], Mapping[str, bytes]]
+
+
+def _fetcher(images: Mapping[str, bytes]) -> Any:
+    """A WeasyPrint URL fetcher serving ``images`` (URL -> PNG bytes) for :data:`FIGURE_URL`
+    URLs and fetching every other URL as WeasyPrint would."""
+    from weasyprint.urls import FatalURLFetchingError, URLFetcher, URLFetcherResponse
+
+    class _Figures(URLFetcher):
+        def fetch(self, url: str, headers: Any = None) -> Any:
+            if url.startswith(FIGURE_URL):
+                if url not in images:  # stops the rendering (WeasyPrint would leave the figure out)
+                    raise FatalURLFetchingError(f"images: no PNG for {url}")
+                return URLFetcherResponse(url, images[url], {"Content-Type": "image/png"})
+            return super().fetch(url, headers)
+
+    return _Figures()
+
+
+def _placeholder(url: str, size: tuple[int, int]) -> bytes:
+    """A white RGB PNG of ``size`` that names ``url`` (so every placeholder's bytes are unique)."""
+    from PIL import Image, PngImagePlugin
+
+    info = PngImagePlugin.PngInfo()
+    info.add_text("lqgltr-placeholder", url)
+    buf = io.BytesIO()
+    Image.new("RGB", size, (255, 255, 255)).save(buf, format="PNG", compress_level=1, pnginfo=info)
+    return buf.getvalue()
+
+
+def _png_size(data: bytes) -> tuple[int, int] | None:
+    """``(width, height)`` of an 8-bit RGB PNG without transparency chunk, else None."""
+    from PIL import Image
+
+    with Image.open(io.BytesIO(data)) as im:
+        ok = im.format == "PNG" and im.mode == "RGB" and "transparency" not in im.info
+        return im.size if ok else None
+
+
+def _put_images(cache: dict[Any, Any], placeholders: Mapping[str, bytes], images: Mapping[str, bytes],
+                sizes: Mapping[str, tuple[int, int]]) -> bool:
+    """Replace, in WeasyPrint's image cache, the bytes of every placeholder by its real image.
+
+    WeasyPrint reads an image's header (size, mode) when it lays the document out and keeps its
+    bytes in the ``cache`` it was given until it writes the PDF. True when every placeholder
+    was found there exactly once and every real image has its placeholder's size and mode;
+    otherwise nothing is changed and the caller lays the document out again with the real images.
+    """
+    if set(images) != set(placeholders) or any(_png_size(images[u]) != tuple(sizes[u]) for u in placeholders):
+        return False
+    by_bytes = {data: url for url, data in placeholders.items()}
+    found = [(key, by_bytes[v]) for key, v in cache.items() if isinstance(v, bytes) and v in by_bytes]
+    if sorted(url for _, url in found) != sorted(placeholders):
+        return False
+    for key, url in found:
+        cache[key] = images[url]
+    return True
+
+
+def pdf_bytes(html: str, *, base_url: str | Path, images: Mapping[str, bytes] | None = None,
+              pending: PendingImages | None = None) -> bytes:
     """The PDF of ``html`` (``@media print`` rules), deterministic and machine-independent.
 
     Parameters
@@ -87,6 +178,15 @@ def pdf_bytes(html: str, *, base_url: str | Path) -> bytes:
         The document; relative references (figures) resolve against ``base_url``.
     base_url : str or Path
         Directory the document's relative URLs refer to.
+    images : mapping, optional
+        URL (:func:`figure_url`) -> PNG bytes of the figures the document references so.
+    pending : PendingImages, optional
+        Instead of ``images``: figures still being drawn. The document is laid out with white
+        placeholders of the same pixel size (the layout reads only an image's size), then
+        ``pending.fetch()`` waits for the figures, which take the placeholders' place before the
+        PDF is written; the bytes are those of a PDF printed from ``images`` (the layout is
+        repeated with the real images if WeasyPrint did not keep the placeholders where
+        expected, or a figure's size differs from the announced one).
 
     Returns
     -------
@@ -96,16 +196,31 @@ def pdf_bytes(html: str, *, base_url: str | Path) -> bytes:
     """
     if not isinstance(html, str):
         raise TypeError(f"html: expected a str, got {type(html).__name__}")
+    if images is not None and pending is not None:
+        raise ValueError("pending: give either images or pending, not both")
     import weasyprint
 
+    def render(served: Mapping[str, bytes], cache: dict[Any, Any] | None = None) -> Any:
+        return weasyprint.HTML(string=html, base_url=str(base_url), media_type="print",
+                               url_fetcher=_fetcher(served)).render(cache=cache)
+
     with _fonttools_subsetting() as subset:
-        doc = weasyprint.HTML(string=html, base_url=str(base_url), media_type="print").render()
+        if pending is None:
+            doc = render(images or {})
+        else:
+            placeholders = {url: _placeholder(url, size) for url, size in pending.sizes.items()}
+            cache: dict[Any, Any] = {}
+            doc = render(placeholders, cache)
+            real = pending.fetch()
+            if not _put_images(cache, placeholders, real, pending.sizes):
+                doc = render(real)
         doc.metadata.created = None
         doc.metadata.modified = None
         doc.metadata.generator = "lqgltr report (WeasyPrint)"
         return doc.write_pdf(pdf_identifier=PDF_IDENTIFIER, full_fonts=not subset)
 
 
-def write_pdf(html: str, path: Path, *, base_url: Path) -> Path:
-    """Print ``html`` to ``path`` (atomically) with :func:`pdf_bytes`."""
-    return atomic_write_bytes(path, pdf_bytes(html, base_url=base_url))
+def write_pdf(html: str, path: Path, *, base_url: Path, images: Mapping[str, bytes] | None = None,
+              pending: PendingImages | None = None) -> Path:
+    """Print ``html`` to ``path`` (atomically) with :func:`pdf_bytes` (``images``, ``pending``: see there)."""
+    return atomic_write_bytes(path, pdf_bytes(html, base_url=base_url, images=images, pending=pending))
