@@ -11,10 +11,12 @@ Run as ``python benchmarks/bench_report.py [--quick] [--study studies/remus_plat
 * **split, in one process** — :func:`lqgltr.study.design_study`, the twelve missions
   (:func:`lqgltr.mission.run_table1_both`: six on the study plant, six on the other), the report
   context (of which: the margin-vs-ρ data, :func:`lqgltr.report.build.compact_margins`, and the
-  figure step, :func:`lqgltr.report.build.draw_figures`: every figure drawn and serialized to SVG
-  and PNG, in worker processes), the HTML, and the PDF (WeasyPrint); wall and CPU time of each
-  (CPU of this process and its finished children, the figure workers; the CPU time is what to
-  compare on a shared machine);
+  figure step, :class:`lqgltr.report.figure_step.FigureStep`: every figure drawn and serialized to
+  SVG and PNG in worker processes, while this process lays the PDF out with WeasyPrint, as
+  ``lqgltr report`` does), the HTML; wall and CPU time of each (CPU of this process and its
+  finished children, the figure workers; the CPU time is what to compare on a shared machine).
+  The baseline measured in the same run, interleaved: the figures drawn first, then the PDF
+  (the order before this change); and the PDF and the figure step alone;
 * the size and path count of every SVG figure (what WeasyPrint has to draw).
 
 The headline line is ``ratio target / warm end to end`` (>= 1 meets the 8 s target). Times are
@@ -109,6 +111,25 @@ def _imports() -> float:
     return time.perf_counter() - t0
 
 
+def _figures_and_pdf(B, ctx, specs, stage: Path, *, overlap: bool) -> tuple[float, float, float, dict]:
+    """The figure step and the PDF as ``lqgltr report`` runs them (``overlap``: the PDF laid out in
+    this process while the workers draw) or one after the other (all figures drawn, then the PDF:
+    the order before issue 14's change). Returns wall, CPU (with the workers), CPU of this
+    process alone, and the drawn figures."""
+    from lqgltr.report.figure_step import FigureStep
+
+    w0, c0, p0 = time.perf_counter(), _cpu(), time.process_time()
+    with FigureStep(specs, png=True) as step:
+        linked = B.render_html(B._linked(ctx, specs))
+        if overlap and step.in_workers:
+            B.write_pdf(linked, stage / "report.pdf", base_url=stage, pending=step.pending())
+            figs = step.result()
+        else:
+            figs = step.result()
+            B.write_pdf(linked, stage / "report.pdf", base_url=stage, images=step.png_images())
+    return time.perf_counter() - w0, _cpu() - c0, time.process_time() - p0, figs
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--study", type=Path, default=ROOT / "studies" / "remus_platoon.yaml")
@@ -130,33 +151,46 @@ def main(argv: list[str] | None = None) -> int:
         tmp = Path(tmpd)
         e2e = None if args.quick else _end_to_end(args.study, tmp)
         t_imp = None if args.quick else _imports()
-        figure_step, margins = _Clock(B.draw_figures), _Clock(B.compact_margins)
-        B.draw_figures, B.compact_margins = figure_step, margins  # make_context calls them by module name
+        margins = _Clock(B.compact_margins)
+        B.compact_margins = margins  # _context calls it by module name
+        report_dir = ROOT / "reports" / args.study.stem
         with pinned_blas():
             cfg = load_study(args.study)
             t_design, c_design, design = _cpu_timed(lambda: design_study(cfg))
             spec = cfg.mission
             ctl = controllers_from_design(design, leader=spec.leader_plant, follower=spec.follower_plant)
             t_sim, c_sim, both = _cpu_timed(lambda: run_table1_both(spec, ctl, cfg.seed))
-            camp = B._load_campaign(None, cfg, ROOT / "reports" / args.study.stem / "campaign")
+            camp = B._load_campaign(None, cfg, report_dir / "campaign")
+            fid = B._load_fidelity(None, report_dir)  # as the end-to-end run: the committed fidelity/ beside it
             rspec = cfg.report or ReportSpec()
-            t_ctx, c_ctx, (ctx, _) = _cpu_timed(lambda: B.make_context(
-                cfg, design, both.study, camp, rspec=rspec, config_path=args.study, counterpart=both.counterpart))
-            t_html, c_html, html = _cpu_timed(lambda: B.render_html(ctx))
+            t_ctx, c_ctx, (ctx, _, specs) = _cpu_timed(lambda: B._context(
+                cfg, design, both.study, camp, rspec=rspec, template_dir=None, config_path=args.study,
+                counterpart=both.counterpart, fidelity=fid))
             stage = tmp / "stage"
-            (stage / "figures").mkdir(parents=True)
-            svgs = {fid: f["_svg_file"] for fid, f in ctx["figures"].items()}
-            for fid, svg in svgs.items():
-                atomic_write_text(stage / "figures" / f"{fid}.svg", svg)
-            linked = B.render_html(B._linked(ctx))
-            t_pdf, c_pdf, _ = _cpu_timed(lambda: B.write_pdf(linked, stage / "report.pdf", base_url=stage))
-    rest_w = t_ctx - figure_step.wall - margins.wall
-    rest_c = c_ctx - figure_step.cpu - margins.cpu
+            stage.mkdir()
+            # the baseline of this run: figures first, then the PDF (as before issue 14's change),
+            # interleaved with the overlapped order that lqgltr report runs
+            runs: dict[bool, list[tuple[float, float, float]]] = {False: [], True: []}
+            for _ in range(1 if args.quick else 2):
+                for overlap in (False, True):
+                    w, c, c_main, figs = _figures_and_pdf(B, ctx, specs, stage, overlap=overlap)
+                    runs[overlap].append((w, c, c_main))
+            ctx["figures"] = figs
+            t_html, c_html, html = _cpu_timed(lambda: B.render_html(ctx))
+            t_pdf_alone, c_pdf_alone, _ = _cpu_timed(lambda: B.write_pdf(
+                B.render_html(B._linked(ctx, specs)), stage / "alone.pdf", base_url=stage,
+                images={B.figure_url(k): f["_png"] for k, f in figs.items()}))
+            svgs = {fid: f["_svg_file"] for fid, f in figs.items()}
+    med = {k: sorted(v)[len(v) // 2] for k, v in runs.items()}
+    (w_ser, c_ser, _), (w_ovl, c_ovl, c_ovl_main) = med[False], med[True]
+    rest_w = t_ctx - margins.wall
+    rest_c = c_ctx - margins.cpu
+    c_fig = c_ser - c_pdf_alone
     rows += [("design_study", t_design, c_design), ("twelve missions (run_table1_both)", t_sim, c_sim),
              ("context: margin-vs-rho data", margins.wall, margins.cpu),
-             ("context: figures drawn (SVG + PNG)", figure_step.wall, figure_step.cpu),
              ("context: the rest (tables, text)", rest_w, rest_c),
-             ("HTML", t_html, c_html), ("PDF (WeasyPrint)", t_pdf, c_pdf)]
+             ("figures + PDF, overlapped", w_ovl, c_ovl),
+             ("HTML", t_html, c_html)]
     split = sum(t for _, t, _ in rows)
     split_cpu = sum(c for _, _, c in rows)
     print(f"lqgltr report benchmark — {args.study.name}, python {platform.python_version()}, {platform.machine()}, "
@@ -165,6 +199,11 @@ def main(argv: list[str] | None = None) -> int:
     for name, t, c in rows:
         print(f"  {name:<36s} {t:7.2f} s {c:7.2f} s  {100 * c / split_cpu:7.1f} %")
     print(f"  {'sum of the split (in one process)':<36s} {split:7.2f} s {split_cpu:7.2f} s")
+    print(f"    of the overlapped step: PDF (WeasyPrint, this process) {c_ovl_main:.2f} s CPU, "
+          f"figures (workers) {c_ovl - c_ovl_main:.2f} s CPU")
+    print(f"    alone: PDF {t_pdf_alone:.2f} s wall {c_pdf_alone:.2f} s CPU; figure step (SVG + PNG) {c_fig:.2f} s CPU")
+    print(f"  baseline in this run, figures then PDF: {w_ser:.2f} s wall {c_ser:.2f} s CPU; "
+          f"ratio baseline / overlapped: {w_ser / w_ovl:.2f} wall, {c_ser / c_ovl:.2f} CPU")
     if t_imp is not None:
         print(f"  {'imports (fresh process)':<36s} {t_imp:7.2f} s")
     total_kb = sum(len(s.encode()) for s in svgs.values()) / 1024
