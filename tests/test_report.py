@@ -484,3 +484,30 @@ def test_figure_size_draws_nothing_and_png_is_opaque_rgb(monkeypatch):
     ref = np.asarray(Image.open(rgba))
     assert ref[..., 3].min() == 255 and np.array_equal(np.asarray(im), ref[..., :3])
     assert F.figure_to_png(fig, dpi=100) == data
+
+
+def test_margin_sweeps_in_a_forked_process_equal_the_in_process_ones(small, monkeypatch):
+    """The margin-vs-ρ data computed in a forked process (while the missions run) is the data
+    computed here, bit for bit; a failing child falls back to computing it here."""
+    import os
+    import pickle
+
+    from lqgltr.report import build as B
+    from lqgltr.report.build import FIGURE_WORKERS_ENV
+
+    _, design = small
+    here = pickle.dumps([B.plant_margin_sweep(pd) for pd in design.plants])
+    monkeypatch.delenv(FIGURE_WORKERS_ENV, raising=False)
+    assert pickle.dumps(B._margin_sweeps(design)()) == here
+    parent, real = os.getpid(), B.plant_margin_sweep
+
+    def fails_in_the_child(pd):
+        if os.getpid() != parent:
+            raise RuntimeError("child")
+        return real(pd)
+
+    monkeypatch.setattr(B, "plant_margin_sweep", fails_in_the_child)
+    assert pickle.dumps(B._margin_sweeps(design)()) == here
+    monkeypatch.setenv(FIGURE_WORKERS_ENV, "1")  # no second process at all
+    monkeypatch.setattr(B.multiprocessing, "get_context", lambda *a: pytest.fail("forked with 1 worker"))
+    assert pickle.dumps(B._margin_sweeps(design)()) == here

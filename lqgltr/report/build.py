@@ -18,9 +18,10 @@ report exactly as it was.
 from __future__ import annotations
 
 import json
+import multiprocessing
 import os
 import re
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -402,6 +403,8 @@ def _build_report(cfg: Any, out_dir: Any, *args: Any, design: Any, simulation: A
 
     if design is None:
         design = study.design_study(cfg)
+    # the margin-vs-ρ data in a forked process, while the missions run here
+    margin_sweeps = _margin_sweeps(design) if all(pd.margins is not None for pd in design.plants) else None
     if _has_mission(cfg, design):
         if simulation is None and counterpart_simulation is None:
             both = _simulate(cfg, design)
@@ -414,7 +417,8 @@ def _build_report(cfg: Any, out_dir: Any, *args: Any, design: Any, simulation: A
     fid = _load_fidelity(fidelity, Path(existing) if existing is not None else Path(out_dir))
 
     context, results, specs = _context(cfg, design, simulation, camp, rspec=rspec, template_dir=tdir,
-                                       config_path=config_path, counterpart=counterpart_simulation, fidelity=fid)
+                                       config_path=config_path, counterpart=counterpart_simulation, fidelity=fid,
+                                       margin_sweeps=margin_sweeps)
     final = Path(out_dir)
     # the figures are drawn in worker processes (FigureStep) while this process lays the PDF out
     # (write_pdf's ``pending``: the layout needs only each PNG's size); the HTML waits for the SVGs
@@ -464,10 +468,51 @@ def _linked(context: Mapping[str, Any], specs: Sequence[C.ReportFigure]) -> dict
     return ctx
 
 
-def compact_margins(dctx: dict[str, Any], design: Any) -> None:
+def _sweep_child(design: Any, conn: Any) -> None:
+    """In the forked process of :func:`_margin_sweeps`: compute, send, exit."""
+    try:
+        with pinned_blas():
+            conn.send(("ok", [plant_margin_sweep(pd) for pd in design.plants]))
+    except BaseException as exc:  # reported to the parent, which computes the data itself
+        conn.send(("error", f"{type(exc).__name__}: {exc}"))
+    finally:
+        conn.close()
+
+
+def _margin_sweeps(design: Any) -> Callable[[], list[Any]]:
+    """Start the margin-vs-ρ data of every plant (:func:`plant_margin_sweep`, a few hundred ms of μ
+    searches per plant) in a forked process, so that it runs while this process simulates the
+    missions and builds the context; returns a function that waits for it (one per plant, in
+    order). In this process instead when only one figure worker is allowed
+    (:data:`FIGURE_WORKERS_ENV` = 1), without fork, or when the child fails."""
+    if _figure_workers(2) < 2 or "fork" not in multiprocessing.get_all_start_methods():
+        return lambda: [plant_margin_sweep(pd) for pd in design.plants]
+    ctx = multiprocessing.get_context("fork")
+    recv, send = ctx.Pipe(duplex=False)
+    child = ctx.Process(target=_sweep_child, args=(design, send), daemon=True)  # fork: nothing pickled
+    child.start()
+    send.close()
+
+    def wait() -> list[Any]:
+        try:
+            status, value = recv.recv()
+        except EOFError:
+            status, value = "error", "the process ended without a result"
+        finally:
+            recv.close()
+            child.join()
+        return value if status == "ok" else [plant_margin_sweep(pd) for pd in design.plants]
+
+    return wait
+
+
+def compact_margins(dctx: dict[str, Any], design: Any, sweeps: Callable[[], list[Any]] | None = None) -> None:
     """Replace the per-plant, per-side margins tables of ``dctx`` by one compact table and add the
     margin-vs-ρ figure (:mod:`lqgltr.report.margins_compact`); the full tables stay in
-    ``results.json`` (``design.<plant>.margins``). In place."""
+    ``results.json`` (``design.<plant>.margins``). In place.
+
+    ``sweeps``: a function returning the margin-vs-ρ data of every plant (:func:`_margin_sweeps`),
+    else computed here."""
     old = dctx["margin_tables"]
     if not old:
         return
@@ -476,7 +521,8 @@ def compact_margins(dctx: dict[str, Any], design: Any) -> None:
     dctx["margin_tables"] = [table]
     dctx["next_table"] = first + 1
     dctx["margin_verdicts"] = verdicts
-    sweeps = [(pd.name, plant_margin_sweep(pd), float(pd.choice.rho)) for pd in design.plants]
+    data = sweeps() if sweeps is not None else [plant_margin_sweep(pd) for pd in design.plants]
+    sweeps_ = [(pd.name, ms, float(pd.choice.rho)) for pd, ms in zip(design.plants, data)]
     many = len(design.plants) > 1
     prefix = str(dctx["figures"][0].number).rstrip("abcdefghijklmnopqrstuvwxyz") if dctx["figures"] else "1"
     number = f"{prefix}{figure_letter(len(design.plants))}" if many else f"{prefix}‴"
@@ -486,7 +532,7 @@ def compact_margins(dctx: dict[str, Any], design: Any) -> None:
         f"α of K_ρ P (plant input, solid) and P K_ρ (plant output, dashed) at {MARGIN_SWEEP_POINTS} values of the "
         "ρ sweep and the chosen one, beside the target "
         "loop's α (dotted) and plain LQG's (grey); the chosen ρ is marked",
-        fig_margin_sweep, (sweeps,)))
+        fig_margin_sweep, (sweeps_,)))
 
 
 def _has_mission(cfg: Any, design: Any) -> bool:
@@ -528,16 +574,18 @@ def _context(
     config_path: str | os.PathLike[str] | None,
     counterpart: Any,
     fidelity: Mapping[str, Any] | None,
+    margin_sweeps: Callable[[], list[Any]] | None = None,
 ) -> tuple[dict[str, Any], dict[str, Any], list[C.ReportFigure]]:
     """:func:`make_context` without the figure step: the context (no ``figures`` yet), the
-    ``results.json`` content and the figure specs, in document order."""
+    ``results.json`` content and the figure specs, in document order (``margin_sweeps``: see
+    :func:`compact_margins`)."""
     cmd_cfg = study_path(config_path) if config_path is not None else f"studies/{cfg.name}.yaml"
     prov = provenance(cfg, seed=cfg.seed, command=f"lqgltr report {cmd_cfg} --out reports/{cfg.name}",
                       config_path=config_path,
                       campaign_command=None if campaign is None else
                       f"lqgltr sweep {cmd_cfg} --out reports/{cfg.name}/campaign")
     dctx = design_section(design, rho_family=rspec.rho_family, figure_prefix="3" if simulation is not None else "1")
-    compact_margins(dctx, design)
+    compact_margins(dctx, design, margin_sweeps)
     mctx = None
     if simulation is not None:
         mctx = mission_section(_mission_spec(cfg), simulation, campaign, table0=dctx["next_table"],
