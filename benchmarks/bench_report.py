@@ -119,7 +119,7 @@ def _figures_and_pdf(B, ctx, specs, stage: Path, *, overlap: bool) -> tuple[floa
     from lqgltr.report.figure_step import FigureStep
 
     w0, c0, p0 = time.perf_counter(), _cpu(), time.process_time()
-    with FigureStep(specs, png=True) as step:
+    with FigureStep(specs, png=True, beside=overlap) as step:
         linked = B.render_html(B._linked(ctx, specs))
         if overlap and step.in_workers:
             B.write_pdf(linked, stage / "report.pdf", base_url=stage, pending=step.pending())

@@ -402,8 +402,14 @@ def test_figure_workers_from_the_environment(monkeypatch):
         monkeypatch.setenv(FIGURE_WORKERS_ENV, bad)
         with pytest.raises(InputError, match=f"^{FIGURE_WORKERS_ENV}: expected a positive integer"):
             _figure_workers(15)
+    monkeypatch.setenv(FIGURE_WORKERS_ENV, "2")
+    assert _figure_workers(15, beside=True) == 2  # the variable wins
     monkeypatch.delenv(FIGURE_WORKERS_ENV)
     assert 1 <= _figure_workers(15) <= 4
+    import os
+
+    cpus = len(os.sched_getaffinity(0))
+    assert _figure_workers(15) == min(cpus, 4) and _figure_workers(15, beside=True) == max(1, min(cpus - 1, 4))
 
 
 def test_pdf_laid_out_while_figures_are_drawn_has_the_bytes_of_a_serial_build(small, tmp_path, monkeypatch):
@@ -421,12 +427,12 @@ def test_pdf_laid_out_while_figures_are_drawn_has_the_bytes_of_a_serial_build(sm
     monkeypatch.setattr(PDF, "_put_images", lambda *a: swapped.append(real_put(*a)) or swapped[-1])
     with_pdf = cfg.model_copy(update={"report": ReportSpec(pdf=True, title="LV column")})
     built = {}
-    for workers in ("1", "2", "3"):
+    for workers in ("1", "2", "3", ""):  # "": the default, one worker process fewer than the cores (at least 1)
         monkeypatch.setenv(FIGURE_WORKERS_ENV, workers)
-        art = build_report(with_pdf, tmp_path / workers, design=design)
+        art = build_report(with_pdf, tmp_path / (workers or "default"), design=design)
         built[workers] = {str(p): (art.out_dir / p).read_bytes() for p in art if p.name != "environment.json"}
-    assert swapped == [True, True]  # the two pooled builds kept their layout (no second one)
-    assert built["1"] == built["2"] == built["3"]
+    assert swapped == [True, True, True]  # the pooled builds kept their layout (no second one)
+    assert built["1"] == built["2"] == built["3"] == built[""]
     assert b"lqgltr-placeholder" not in built["2"]["report.pdf"]
 
 

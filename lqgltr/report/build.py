@@ -420,9 +420,10 @@ def _build_report(cfg: Any, out_dir: Any, *args: Any, design: Any, simulation: A
                                        config_path=config_path, counterpart=counterpart_simulation, fidelity=fid,
                                        margin_sweeps=margin_sweeps)
     final = Path(out_dir)
-    # the figures are drawn in worker processes (FigureStep) while this process lays the PDF out
-    # (write_pdf's ``pending``: the layout needs only each PNG's size); the HTML waits for the SVGs
-    with FigureStep(specs, png=rspec.pdf) as step, atomic_output_dir(final) as stage:
+    # the figures are drawn in worker processes (FigureStep; one core fewer than the machine has,
+    # at least one) while this process lays the PDF out (write_pdf's ``pending``: the layout needs
+    # only each PNG's size); the HTML waits for the SVGs
+    with FigureStep(specs, png=rspec.pdf, beside=rspec.pdf) as step, atomic_output_dir(final) as stage:
         if rspec.pdf:
             # The PDF is printed from the same template, with the figures as PNG images (see _linked).
             linked = render_html(_linked(context, specs), template_dir=tdir, template_field=tfield)

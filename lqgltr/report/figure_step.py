@@ -54,7 +54,10 @@ def _draw_one(spec: ReportFigure, png: bool) -> tuple[str, bytes | None]:
     return svg, data
 
 
-def _figure_workers(count: int) -> int:
+def _figure_workers(count: int, *, beside: bool = False) -> int:
+    """Processes for ``count`` figures: :data:`FIGURE_WORKERS_ENV` if set, else one per usable
+    core (``beside``: one core fewer, at least 1, for the work the calling process does
+    meanwhile), at most :data:`FIGURE_WORKERS_MAX`."""
     env = os.environ.get(FIGURE_WORKERS_ENV, "").strip()
     if env:
         if not env.isdigit() or int(env) < 1:
@@ -64,7 +67,7 @@ def _figure_workers(count: int) -> int:
         cpus = len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
         cpus = os.cpu_count() or 1
-    return max(1, min(count, cpus, FIGURE_WORKERS_MAX))
+    return max(1, min(count, cpus - 1 if beside else cpus, FIGURE_WORKERS_MAX))
 
 
 def _inline_svg(svg: str) -> str:
@@ -89,21 +92,29 @@ class FigureStep:
         with 1 (or one figure) everything is drawn in the calling process, by :meth:`result`.
         Worker processes are forked (POSIX), so they start with this process's imports; they
         start drawing at once, in document order.
+    beside : bool
+        The calling process keeps working meanwhile (the PDF's layout): by default one worker
+        process fewer than the cores, and a worker process even when that leaves one (with
+        :data:`FIGURE_WORKERS_ENV` = 1 everything is still drawn in the calling process).
 
     Use as a context manager (or call :meth:`close`) so that the workers end on an error too.
     """
 
-    def __init__(self, specs: Sequence[ReportFigure], *, png: bool, workers: int | None = None):
+    def __init__(self, specs: Sequence[ReportFigure], *, png: bool, workers: int | None = None,
+                 beside: bool = False):
         self.specs = list(specs)
         self.png = bool(png)
+        pooled_min = 2
         if workers is None:
-            workers = _figure_workers(len(self.specs))
+            workers = _figure_workers(len(self.specs), beside=beside)
+            if beside and os.environ.get(FIGURE_WORKERS_ENV, "").strip() != "1":
+                pooled_min = 1
         if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
             raise InputError("workers", f"expected a positive integer, got {workers!r}")
         self._pool: concurrent.futures.ProcessPoolExecutor | None = None
         self._futures: list[concurrent.futures.Future[tuple[str, bytes | None]]] = []
         self._result: dict[str, dict[str, Any]] | None = None
-        if workers > 1 and len(self.specs) > 1 and "fork" in multiprocessing.get_all_start_methods():
+        if workers >= pooled_min and self.specs and "fork" in multiprocessing.get_all_start_methods():
             ctx = multiprocessing.get_context("fork")
             self._pool = concurrent.futures.ProcessPoolExecutor(max_workers=min(workers, len(self.specs)),
                                                                 mp_context=ctx)
