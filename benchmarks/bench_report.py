@@ -125,7 +125,7 @@ def _figures_and_pdf(B, ctx, specs, stage: Path, *, overlap: bool) -> tuple[floa
             B.write_pdf(linked, stage / "report.pdf", base_url=stage, pending=step.pending())
             figs = step.result()
         else:
-            figs = step.result()
+            figs = step.result(share=False)  # the workers alone, as before
             B.write_pdf(linked, stage / "report.pdf", base_url=stage, images=step.png_images())
     return time.perf_counter() - w0, _cpu() - c0, time.process_time() - p0, figs
 

@@ -517,3 +517,24 @@ def test_margin_sweeps_in_a_forked_process_equal_the_in_process_ones(small, monk
     monkeypatch.setenv(FIGURE_WORKERS_ENV, "1")  # no second process at all
     monkeypatch.setattr(B.multiprocessing, "get_context", lambda *a: pytest.fail("forked with 1 worker"))
     assert pickle.dumps(B._margin_sweeps(design)()) == here
+
+
+def test_figure_step_draws_what_no_worker_started_in_the_calling_process(monkeypatch):
+    """While it waits, the calling process draws the figures no worker has started (from the
+    back); the bytes are those of a serial draw, in document order."""
+    from lqgltr.report.context import ReportFigure
+    from lqgltr.report.figure_step import FigureStep, draw_figures
+
+    w = np.logspace(-2, 2, 40)
+    specs = [ReportFigure(f"f{k}", str(k), "t", "c", FD.fig_recovery,
+                          (w, np.c_[1 / w, 0.5 / w] * (k + 1), np.c_[1 / w, 0.4 / w]), {"title": f"plant {k}", "rho": 1.0})
+             for k in range(12)]
+    serial = draw_figures(specs, png=True, workers=1)
+    monkeypatch.delenv("LQGLTR_FIGURE_WORKERS", raising=False)
+    with FigureStep(specs, png=True, beside=True) as step:  # at most 4 workers, 1 call queued ahead
+        assert step.in_workers
+        shared = step.result()
+        stolen = sum(f.cancelled() for f in step._futures)
+    assert list(shared) == list(serial) and 0 < stolen < len(specs)
+    assert all(shared[k]["_svg_file"] == serial[k]["_svg_file"] and shared[k]["_png"] == serial[k]["_png"]
+               for k in serial)

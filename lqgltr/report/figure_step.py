@@ -157,12 +157,22 @@ class FigureStep:
         """Figure URL (:func:`lqgltr.report.pdf.figure_url`) -> PNG bytes; waits for the drawing."""
         return {figure_url(k): f["_png"] for k, f in self.result().items() if f["_png"] is not None}
 
-    def result(self) -> dict[str, dict[str, Any]]:
+    def result(self, *, share: bool = True) -> dict[str, dict[str, Any]]:
         """Figure id -> ``{"id", "number", "title", "caption", "svg"`` (inlined markup)``, "file",
-        "_svg_file"`` (the SVG document)``, "_png"}``, in document order; waits for the workers."""
+        "_svg_file"`` (the SVG document)``, "_png"}``, in document order; waits for the workers,
+        drawing the figures that none has started yet in this process meanwhile (``share=False``:
+        only waits)."""
         if self._result is None:
             if self._pool is not None:
-                drawn = [fut.result() for fut in self._futures]
+                drawn: list[tuple[str, bytes | None] | None] = [None] * len(self.specs)
+                # the workers take the figures from the front; this process, now free, draws the
+                # ones no worker has started, from the back (each is drawn whole from its spec,
+                # so the bytes are the same wherever it is drawn)
+                for k in range(len(self.specs) - 1, -1, -1):
+                    if not share or not self._futures[k].cancel():
+                        break
+                    drawn[k] = _draw_one(self.specs[k], self.png)
+                drawn = [d if d is not None else fut.result() for d, fut in zip(drawn, self._futures)]
                 self.close()
             else:
                 drawn = [_draw_one(f, self.png) for f in self.specs]
