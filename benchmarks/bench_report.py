@@ -139,7 +139,6 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(f"--study: {args.study} is not a file")
 
     from lqgltr._blas import pinned_blas
-    from lqgltr._io import atomic_write_text
     from lqgltr.config import load_study
     from lqgltr.mission import controllers_from_design, run_table1_both
     from lqgltr.report import build as B
@@ -176,7 +175,7 @@ def main(argv: list[str] | None = None) -> int:
                     w, c, c_main, figs = _figures_and_pdf(B, ctx, specs, stage, overlap=overlap)
                     runs[overlap].append((w, c, c_main))
             ctx["figures"] = figs
-            t_html, c_html, html = _cpu_timed(lambda: B.render_html(ctx))
+            t_html, c_html, _ = _cpu_timed(lambda: B.render_html(ctx))
             t_pdf_alone, c_pdf_alone, _ = _cpu_timed(lambda: B.write_pdf(
                 B.render_html(B._linked(ctx, specs)), stage / "alone.pdf", base_url=stage,
                 images={B.figure_url(k): f["_png"] for k, f in figs.items()}))

@@ -472,7 +472,7 @@ def test_figure_size_draws_nothing_and_png_is_opaque_rgb(monkeypatch):
     from PIL import Image
 
     w = np.logspace(-2, 2, 40)
-    draw = lambda: FD.fig_recovery(w, np.c_[1 / w, 0.5 / w], np.c_[1 / w, 0.4 / w], title="t", rho=1.0)  # noqa: E731
+    draw = lambda: FD.fig_recovery(w, np.c_[1 / w, 0.5 / w], np.c_[1 / w, 0.4 / w], title="t", rho=1.0)
     with monkeypatch.context() as m:
         m.setattr(matplotlib.figure.Figure, "add_subplot", lambda *a, **k: pytest.fail("figure_size drew"))
         assert F.figure_size(draw) == (6.4, 3.3)

@@ -20,12 +20,10 @@ from __future__ import annotations
 import json
 import multiprocessing
 import os
-import re
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
-
 
 from lqgltr import mission, study
 from lqgltr._blas import pinned_blas
@@ -474,7 +472,7 @@ def _sweep_child(design: Any, conn: Any) -> None:
     try:
         with pinned_blas():
             conn.send(("ok", [plant_margin_sweep(pd) for pd in design.plants]))
-    except BaseException as exc:  # reported to the parent, which computes the data itself
+    except Exception as exc:  # noqa: BLE001 (any failure: reported to the parent, which computes the data itself)
         conn.send(("error", f"{type(exc).__name__}: {exc}"))
     finally:
         conn.close()

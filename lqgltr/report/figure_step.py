@@ -20,7 +20,7 @@ import multiprocessing
 import os
 import re
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, Self
 
 from lqgltr.errors import InputError
 from lqgltr.report.context import ReportFigure
@@ -120,10 +120,10 @@ class FigureStep:
                                                                 mp_context=ctx)
             self._futures = [self._pool.submit(_draw_one, f, self.png) for f in self.specs]
 
-    def __enter__(self) -> FigureStep:
+    def __enter__(self) -> Self:
         return self
 
-    def __exit__(self, *exc: Any) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
     def close(self) -> None:
