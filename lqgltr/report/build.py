@@ -52,6 +52,7 @@ from lqgltr.report.margins_compact import (
 )
 from lqgltr.report.mission_view import mission_section
 from lqgltr.report.pdf import figure_url, write_pdf
+from lqgltr.report.pdf import preload as preload_pdf
 from lqgltr.report.provenance import environment, provenance, study_path
 
 __all__ = ["CSS", "TEMPLATE", "ReportArtifacts", "build_report", "draw_figures", "render_html", "resolve_template_dir",
@@ -413,6 +414,8 @@ def _build_report(cfg: Any, out_dir: Any, *args: Any, design: Any, simulation: A
             counterpart_simulation = _simulate_counterpart(cfg, design)
     camp = _load_campaign(campaign, cfg, Path(existing) if existing is not None else Path(out_dir))
     fid = _load_fidelity(fidelity, Path(existing) if existing is not None else Path(out_dir))
+    if rspec.pdf and margin_sweeps is not None:
+        preload_pdf()  # while the margin-vs-ρ data is still being computed beside this process
 
     context, results, specs = _context(cfg, design, simulation, camp, rspec=rspec, template_dir=tdir,
                                        config_path=config_path, counterpart=counterpart_simulation, fidelity=fid,

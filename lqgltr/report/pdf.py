@@ -35,7 +35,8 @@ from typing import Any
 
 from lqgltr._io import atomic_write_bytes
 
-__all__ = ["FIGURE_URL", "PDF_IDENTIFIER", "SOURCE_DATE_EPOCH", "PendingImages", "figure_url", "pdf_bytes", "write_pdf"]
+__all__ = ["FIGURE_URL", "PDF_IDENTIFIER", "SOURCE_DATE_EPOCH", "PendingImages", "figure_url", "pdf_bytes", "preload",
+           "write_pdf"]
 
 #: The PDF's fixed ``/ID`` (WeasyPrint's ``pdf_identifier``).
 PDF_IDENTIFIER = b"lqgltr-design-report"
@@ -86,6 +87,15 @@ def _fonttools_subsetting() -> Iterator[bool]:
         else:
             os.environ["SOURCE_DATE_EPOCH"] = saved_epoch
         log.removeFilter(notice)
+
+
+def preload() -> None:
+    """Import WeasyPrint and Pillow now (≈ 0.6 s), e.g. while this process would otherwise wait for
+    another one (:func:`lqgltr.report.build.build_report` does so while the margin-vs-ρ data is
+    computed), instead of at the start of :func:`pdf_bytes`."""
+    import PIL.Image  # noqa: F401
+    import weasyprint
+    import weasyprint.urls  # noqa: F401
 
 
 def figure_url(fig_id: str) -> str:
