@@ -186,7 +186,7 @@ def main(argv: list[str] | None = None) -> int:
     rest_c = c_ctx - margins.cpu
     c_fig = c_ser - c_pdf_alone
     rows += [("design_study", t_design, c_design), ("twelve missions (run_table1_both)", t_sim, c_sim),
-             ("context: margin-vs-rho data", margins.wall, margins.cpu),
+             ("context: margin-vs-rho data (*)", margins.wall, margins.cpu),
              ("context: the rest (tables, text)", rest_w, rest_c),
              ("figures + PDF, overlapped", w_ovl, c_ovl),
              ("HTML", t_html, c_html)]
@@ -205,6 +205,7 @@ def main(argv: list[str] | None = None) -> int:
           f"ratio baseline / overlapped: {w_ser / w_ovl:.2f} wall, {c_ser / c_ovl:.2f} CPU")
     if t_imp is not None:
         print(f"  {'imports (fresh process)':<36s} {t_imp:7.2f} s")
+    print("  (*) here in this process; lqgltr report computes it in a forked process beside the missions")
     total_kb = sum(len(s.encode()) for s in svgs.values()) / 1024
     paths = sum(len(re.findall(r"<path\b", s)) for s in svgs.values())
     print(f"  SVG figures: {len(svgs)}, {total_kb:.0f} KiB, {paths} <path> elements; largest: "
