@@ -402,5 +402,139 @@ def test_figure_workers_from_the_environment(monkeypatch):
         monkeypatch.setenv(FIGURE_WORKERS_ENV, bad)
         with pytest.raises(InputError, match=f"^{FIGURE_WORKERS_ENV}: expected a positive integer"):
             _figure_workers(15)
+    monkeypatch.setenv(FIGURE_WORKERS_ENV, "2")
+    assert _figure_workers(15, beside=True) == 2  # the variable wins
     monkeypatch.delenv(FIGURE_WORKERS_ENV)
     assert 1 <= _figure_workers(15) <= 4
+    import os
+
+    cpus = len(os.sched_getaffinity(0))
+    assert _figure_workers(15) == min(cpus, 4) and _figure_workers(15, beside=True) == max(1, min(cpus - 1, 4))
+
+
+def test_pdf_laid_out_while_figures_are_drawn_has_the_bytes_of_a_serial_build(small, tmp_path, monkeypatch):
+    """Issue 14: with worker processes the PDF is laid out while the figures are drawn (white
+    placeholders of the PNGs' size, replaced before the PDF is written); every file has the bytes
+    of a build that draws everything first in one process."""
+    from lqgltr.report import pdf as PDF
+    from lqgltr.report import provenance as P
+    from lqgltr.report.build import FIGURE_WORKERS_ENV
+
+    cfg, design = small
+    monkeypatch.setattr(P, "git_commit", lambda path=None: "0" * 40)
+    swapped = []
+    real_put = PDF._put_images
+    monkeypatch.setattr(PDF, "_put_images", lambda *a: swapped.append(real_put(*a)) or swapped[-1])
+    with_pdf = cfg.model_copy(update={"report": ReportSpec(pdf=True, title="LV column")})
+    built = {}
+    for workers in ("1", "2", "3", ""):  # "": the default, one worker process fewer than the cores (at least 1)
+        monkeypatch.setenv(FIGURE_WORKERS_ENV, workers)
+        art = build_report(with_pdf, tmp_path / (workers or "default"), design=design)
+        built[workers] = {str(p): (art.out_dir / p).read_bytes() for p in art if p.name != "environment.json"}
+    assert swapped == [True, True, True]  # the pooled builds kept their layout (no second one)
+    assert built["1"] == built["2"] == built["3"] == built[""]
+    assert b"lqgltr-placeholder" not in built["2"]["report.pdf"]
+
+
+def test_pending_images_fall_back_to_a_second_layout_when_a_size_is_wrong(tmp_path):
+    """A figure whose PNG is not the announced size is not squeezed into the placeholder's box:
+    the document is laid out again with the real images (same bytes as printing them directly)."""
+    from PIL import Image
+
+    from lqgltr.report import pdf as PDF
+
+    def png(w: int, h: int, color: tuple[int, int, int]) -> bytes:
+        import io
+
+        buf = io.BytesIO()
+        Image.new("RGB", (w, h), color).save(buf, format="PNG")
+        return buf.getvalue()
+
+    url = PDF.figure_url("f1")
+    html = f'<html><body><p>x</p><img src="{url}" style="width: 50%"></body></html>'
+    real = {url: png(40, 20, (200, 10, 10))}
+    direct = PDF.pdf_bytes(html, base_url=tmp_path, images=real)
+    for sizes in ({url: (40, 20)}, {url: (30, 20)}):
+        assert PDF.pdf_bytes(html, base_url=tmp_path, pending=PDF.PendingImages(sizes, lambda: real)) == direct
+    assert PDF.pdf_bytes(html, base_url=tmp_path, images={url: png(30, 20, (200, 10, 10))}) != direct
+    with pytest.raises(ValueError, match="^pending:"):
+        PDF.pdf_bytes(html, base_url=tmp_path, images=real, pending=PDF.PendingImages({}, dict))
+    with pytest.raises(ValueError, match="^fig_id:"):
+        PDF.figure_url("../x")
+
+
+def test_figure_size_draws_nothing_and_png_is_opaque_rgb(monkeypatch):
+    """The PDF's layout gets each figure's size without drawing it; the PNG is RGB with the
+    pixels of matplotlib's RGBA rendering (the figures are opaque)."""
+    import io
+
+    import matplotlib.figure
+    from PIL import Image
+
+    w = np.logspace(-2, 2, 40)
+    draw = lambda: FD.fig_recovery(w, np.c_[1 / w, 0.5 / w], np.c_[1 / w, 0.4 / w], title="t", rho=1.0)
+    with monkeypatch.context() as m:
+        m.setattr(matplotlib.figure.Figure, "add_subplot", lambda *a, **k: pytest.fail("figure_size drew"))
+        assert F.figure_size(draw) == (6.4, 3.3)
+    import matplotlib
+
+    fig = draw()
+    F.figure_to_svg(fig, "f")
+    fig.set_layout_engine("none")  # as the figure step does: the SVG's layout, kept
+    data = F.figure_to_png(fig, dpi=100)
+    im = Image.open(io.BytesIO(data))
+    assert im.mode == "RGB" and im.size == (640, 330) and "Software" not in im.info
+    rgba = io.BytesIO()
+    with matplotlib.rc_context(F.RC):
+        fig.savefig(rgba, format="png", dpi=100)  # matplotlib's own PNG of the same figure
+    ref = np.asarray(Image.open(rgba))
+    assert ref[..., 3].min() == 255 and np.array_equal(np.asarray(im), ref[..., :3])
+    assert F.figure_to_png(fig, dpi=100) == data
+
+
+def test_margin_sweeps_in_a_forked_process_equal_the_in_process_ones(small, monkeypatch):
+    """The margin-vs-ρ data computed in a forked process (while the missions run) is the data
+    computed here, bit for bit; a failing child falls back to computing it here."""
+    import os
+    import pickle
+
+    from lqgltr.report import build as B
+    from lqgltr.report.build import FIGURE_WORKERS_ENV
+
+    _, design = small
+    here = pickle.dumps([B.plant_margin_sweep(pd) for pd in design.plants])
+    monkeypatch.delenv(FIGURE_WORKERS_ENV, raising=False)
+    assert pickle.dumps(B._margin_sweeps(design)()) == here
+    parent, real = os.getpid(), B.plant_margin_sweep
+
+    def fails_in_the_child(pd):
+        if os.getpid() != parent:
+            raise RuntimeError("child")
+        return real(pd)
+
+    monkeypatch.setattr(B, "plant_margin_sweep", fails_in_the_child)
+    assert pickle.dumps(B._margin_sweeps(design)()) == here
+    monkeypatch.setenv(FIGURE_WORKERS_ENV, "1")  # no second process at all
+    monkeypatch.setattr(B.multiprocessing, "get_context", lambda *a: pytest.fail("forked with 1 worker"))
+    assert pickle.dumps(B._margin_sweeps(design)()) == here
+
+
+def test_figure_step_draws_what_no_worker_started_in_the_calling_process(monkeypatch):
+    """While it waits, the calling process draws the figures no worker has started (from the
+    back); the bytes are those of a serial draw, in document order."""
+    from lqgltr.report.context import ReportFigure
+    from lqgltr.report.figure_step import FigureStep, draw_figures
+
+    w = np.logspace(-2, 2, 40)
+    specs = [ReportFigure(f"f{k}", str(k), "t", "c", FD.fig_recovery,
+                          (w, np.c_[1 / w, 0.5 / w] * (k + 1), np.c_[1 / w, 0.4 / w]), {"title": f"plant {k}", "rho": 1.0})
+             for k in range(12)]
+    serial = draw_figures(specs, png=True, workers=1)
+    monkeypatch.delenv("LQGLTR_FIGURE_WORKERS", raising=False)
+    with FigureStep(specs, png=True, beside=True) as step:  # at most 4 workers, 1 call queued ahead
+        assert step.in_workers
+        shared = step.result()
+        stolen = sum(f.cancelled() for f in step._futures)
+    assert list(shared) == list(serial) and 0 < stolen < len(specs)
+    assert all(shared[k]["_svg_file"] == serial[k]["_svg_file"] and shared[k]["_png"] == serial[k]["_png"]
+               for k in serial)
