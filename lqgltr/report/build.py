@@ -55,7 +55,7 @@ from lqgltr.report.pdf import figure_url, write_pdf
 from lqgltr.report.pdf import preload as preload_pdf
 from lqgltr.report.provenance import environment, provenance, study_path
 
-__all__ = ["CSS", "TEMPLATE", "ReportArtifacts", "build_report", "draw_figures", "render_html", "resolve_template_dir",
+__all__ = ["CSS", "TEMPLATE", "ReportArtifacts", "build_report", "render_html", "resolve_template_dir",
            "write_pdf"]
 
 #: Name of the main template; a user template directory may override it (or only ``macros.html.j2``).

@@ -9,7 +9,7 @@ coverage). Both draw with the style defined here (:data:`RC`, :data:`VEHICLE_STY
 Every figure function takes plain arrays (never files) and returns a
 :class:`matplotlib.figure.Figure`; nothing is shown or saved there. The context builders only
 name them (:class:`lqgltr.report.context.ReportFigure`); the report's figure step
-(:func:`lqgltr.report.build.draw_figures`) draws each and serializes it here. :func:`figure_to_svg` turns a
+(:func:`lqgltr.report.figure_step.draw_figures`) draws each and serializes it here. :func:`figure_to_svg` turns a
 figure into a deterministic SVG string (fixed hash salt, no date, fixed creator), with its
 element ids prefixed so that several figures can be inlined in one HTML document without id
 clashes.
