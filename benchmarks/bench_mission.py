@@ -107,7 +107,7 @@ def main(argv: list[str] | None = None) -> None:
     ctl = reference_controllers()
     spec = MissionSpec(field_length=100.0, field_width=405.0, mine_count=20)
     run_batch(spec, ctl, "multi_swap", True, [0])  # compile / warm up
-    kernel_comparison(ctl, spec, 16 if args.quick else 32, 1 if args.quick else 3)
+    kernel_comparison(ctl, spec, 32, 5 if args.quick else 9)  # median of interleaved calls: one call is noise
     seeds = list(range(nb))
     wall = np.inf
     for _ in range(rep):
