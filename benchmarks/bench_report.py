@@ -116,17 +116,19 @@ def _figures_and_pdf(B, ctx, specs, stage: Path, *, overlap: bool) -> tuple[floa
     this process while the workers draw) or one after the other (all figures drawn, then the PDF:
     the order before issue 14's change). Returns wall, CPU (with the workers), CPU of this
     process alone, and the drawn figures."""
+    from lqgltr.report import pdf as P
+    from lqgltr.report import render as R
     from lqgltr.report.figure_step import FigureStep
 
     w0, c0, p0 = time.perf_counter(), _cpu(), time.process_time()
     with FigureStep(specs, png=True, beside=overlap) as step:
-        linked = B.render_html(B._linked(ctx, specs))
+        linked = R.render_html(B._linked(ctx, specs))
         if overlap and step.in_workers:
-            B.write_pdf(linked, stage / "report.pdf", base_url=stage, pending=step.pending())
+            P.write_pdf(linked, stage / "report.pdf", base_url=stage, pending=step.pending())
             figs = step.result()
         else:
             figs = step.result(share=False)  # the workers alone, as before
-            B.write_pdf(linked, stage / "report.pdf", base_url=stage, images=step.png_images())
+            P.write_pdf(linked, stage / "report.pdf", base_url=stage, images=step.png_images())
     return time.perf_counter() - w0, _cpu() - c0, time.process_time() - p0, figs
 
 
@@ -142,6 +144,9 @@ def main(argv: list[str] | None = None) -> int:
     from lqgltr.config import load_study
     from lqgltr.mission import controllers_from_design, run_table1_both
     from lqgltr.report import build as B
+    from lqgltr.report import inputs as I
+    from lqgltr.report import pdf as P
+    from lqgltr.report import render as R
     from lqgltr.report.config import ReportSpec
     from lqgltr.study import design_study
 
@@ -159,8 +164,8 @@ def main(argv: list[str] | None = None) -> int:
             spec = cfg.mission
             ctl = controllers_from_design(design, leader=spec.leader_plant, follower=spec.follower_plant)
             t_sim, c_sim, both = _cpu_timed(lambda: run_table1_both(spec, ctl, cfg.seed))
-            camp = B._load_campaign(None, cfg, report_dir / "campaign")
-            fid = B._load_fidelity(None, report_dir)  # as the end-to-end run: the committed fidelity/ beside it
+            camp = I.load_campaign(None, cfg, report_dir / "campaign")
+            fid = I.load_fidelity(None, report_dir)  # as the end-to-end run: the committed fidelity/ beside it
             rspec = cfg.report or ReportSpec()
             t_ctx, c_ctx, (ctx, _, specs) = _cpu_timed(lambda: B._context(
                 cfg, design, both.study, camp, rspec=rspec, template_dir=None, config_path=args.study,
@@ -175,10 +180,10 @@ def main(argv: list[str] | None = None) -> int:
                     w, c, c_main, figs = _figures_and_pdf(B, ctx, specs, stage, overlap=overlap)
                     runs[overlap].append((w, c, c_main))
             ctx["figures"] = figs
-            t_html, c_html, _ = _cpu_timed(lambda: B.render_html(ctx))
-            t_pdf_alone, c_pdf_alone, _ = _cpu_timed(lambda: B.write_pdf(
-                B.render_html(B._linked(ctx, specs)), stage / "alone.pdf", base_url=stage,
-                images={B.figure_url(k): f["_png"] for k, f in figs.items()}))
+            t_html, c_html, _ = _cpu_timed(lambda: R.render_html(ctx))
+            t_pdf_alone, c_pdf_alone, _ = _cpu_timed(lambda: P.write_pdf(
+                R.render_html(B._linked(ctx, specs)), stage / "alone.pdf", base_url=stage,
+                images={P.figure_url(k): f["_png"] for k, f in figs.items()}))
             svgs = {fid: f["_svg_file"] for fid, f in figs.items()}
     med = {k: sorted(v)[len(v) // 2] for k, v in runs.items()}
     (w_ser, c_ser, _), (w_ovl, c_ovl, c_ovl_main) = med[False], med[True]

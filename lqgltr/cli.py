@@ -43,7 +43,7 @@ from lqgltr.study_template import study_template
 # python-control, scipy and matplotlib: not needed for --help, --version or a refused argument
 study = lazy_module("lqgltr.study")
 plots = lazy_module("lqgltr.analysis.plots")
-report_build = lazy_module("lqgltr.report.build")
+report_render = lazy_module("lqgltr.report.render")
 fidelity = lazy_module("lqgltr.fidelity.run")
 
 __all__ = ["COMMANDS", "Command", "UsageError", "build_parser", "command", "main"]
@@ -353,7 +353,7 @@ def cmd_report(args: argparse.Namespace) -> int:
 
     def check(cfg: Any) -> None:  # the campaign file and the template directory, before the design
         loaded.update(campaign=_campaign_results(cfg))
-        report_build.resolve_template_dir(cfg, args.config, args.template_dir, argument="--template-dir")
+        report_render.resolve_template_dir(cfg, args.config, args.template_dir, argument="--template-dir")
 
     cfg, out, design = _load_and_design(args, check=check)
     campaign_src = loaded.get("campaign")

@@ -29,7 +29,7 @@ from lqgltr.campaign.config import CampaignSpec, CaseSpec
 from lqgltr.campaign.runner import monte_carlo
 from lqgltr.config import parse_study
 from lqgltr.errors import ConfigError, InputError
-from lqgltr.report.build import render_html, resolve_template_dir
+from lqgltr.report.render import render_html, resolve_template_dir
 
 TESTS = Path(__file__).resolve().parent
 ROOT = TESTS.parent

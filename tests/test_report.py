@@ -392,24 +392,24 @@ def test_figure_step_gives_the_same_bytes_in_worker_processes():
 def test_figure_workers_from_the_environment(monkeypatch):
     """LQGLTR_FIGURE_WORKERS sets the figure step's processes; a bad value names the variable."""
     from lqgltr.errors import InputError
-    from lqgltr.report.build import FIGURE_WORKERS_ENV, _figure_workers
+    from lqgltr.report.figure_step import FIGURE_WORKERS_ENV, figure_workers
 
     monkeypatch.setenv(FIGURE_WORKERS_ENV, "1")
-    assert _figure_workers(15) == 1
+    assert figure_workers(15) == 1
     monkeypatch.setenv(FIGURE_WORKERS_ENV, "3")
-    assert _figure_workers(15) == 3 and _figure_workers(2) == 2
+    assert figure_workers(15) == 3 and figure_workers(2) == 2
     for bad in ("0", "-1", "two", "1.5"):
         monkeypatch.setenv(FIGURE_WORKERS_ENV, bad)
         with pytest.raises(InputError, match=f"^{FIGURE_WORKERS_ENV}: expected a positive integer"):
-            _figure_workers(15)
+            figure_workers(15)
     monkeypatch.setenv(FIGURE_WORKERS_ENV, "2")
-    assert _figure_workers(15, beside=True) == 2  # the variable wins
+    assert figure_workers(15, beside=True) == 2  # the variable wins
     monkeypatch.delenv(FIGURE_WORKERS_ENV)
-    assert 1 <= _figure_workers(15) <= 4
+    assert 1 <= figure_workers(15) <= 4
     import os
 
     cpus = len(os.sched_getaffinity(0))
-    assert _figure_workers(15) == min(cpus, 4) and _figure_workers(15, beside=True) == max(1, min(cpus - 1, 4))
+    assert figure_workers(15) == min(cpus, 4) and figure_workers(15, beside=True) == max(1, min(cpus - 1, 4))
 
 
 def test_pdf_laid_out_while_figures_are_drawn_has_the_bytes_of_a_serial_build(small, tmp_path, monkeypatch):
@@ -418,7 +418,7 @@ def test_pdf_laid_out_while_figures_are_drawn_has_the_bytes_of_a_serial_build(sm
     of a build that draws everything first in one process."""
     from lqgltr.report import pdf as PDF
     from lqgltr.report import provenance as P
-    from lqgltr.report.build import FIGURE_WORKERS_ENV
+    from lqgltr.report.figure_step import FIGURE_WORKERS_ENV
 
     cfg, design = small
     monkeypatch.setattr(P, "git_commit", lambda path=None: "0" * 40)
@@ -499,7 +499,7 @@ def test_margin_sweeps_in_a_forked_process_equal_the_in_process_ones(small, monk
     import pickle
 
     from lqgltr.report import build as B
-    from lqgltr.report.build import FIGURE_WORKERS_ENV
+    from lqgltr.report.figure_step import FIGURE_WORKERS_ENV
 
     _, design = small
     here = pickle.dumps([B.plant_margin_sweep(pd) for pd in design.plants])

@@ -17,7 +17,6 @@ report exactly as it was.
 
 from __future__ import annotations
 
-import json
 import multiprocessing
 import os
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -27,23 +26,15 @@ from typing import Any
 
 from lqgltr import mission, study
 from lqgltr._blas import pinned_blas
-from lqgltr._io import atomic_output_dir, atomic_write_text, dumps_json, read_json_object
-from lqgltr.errors import ConfigError, InputError
-from lqgltr.fidelity.config import JSON_DIGITS as FIDELITY_DIGITS
+from lqgltr._io import atomic_output_dir, atomic_write_text, dumps_json
 from lqgltr.fidelity.config import study_digest
 from lqgltr.mission.config import MissionSpec
 from lqgltr.report import context as C
 from lqgltr.report.config import ReportSpec
 from lqgltr.report.design_view import design_section, figure_letter
 from lqgltr.report.fidelity_view import fidelity_section
-from lqgltr.report.figure_step import (  # noqa: F401 (FIGURE_WORKERS_*, _figure_workers: the step's settings, here too)
-    FIGURE_WORKERS_ENV,
-    FIGURE_WORKERS_MAX,
-    PDF_DPI,
-    FigureStep,
-    _figure_workers,
-    draw_figures,
-)
+from lqgltr.report.figure_step import FigureStep, draw_figures, figure_workers
+from lqgltr.report.inputs import load_campaign, load_fidelity
 from lqgltr.report.margins_compact import (
     MARGIN_SWEEP_POINTS,
     compact_margins_table,
@@ -54,16 +45,10 @@ from lqgltr.report.mission_view import mission_section
 from lqgltr.report.pdf import figure_url, write_pdf
 from lqgltr.report.pdf import preload as preload_pdf
 from lqgltr.report.provenance import environment, provenance, study_path
+from lqgltr.report.render import render_html, resolve_template_dir, stylesheet
 
-__all__ = ["CSS", "TEMPLATE", "ReportArtifacts", "build_report", "render_html", "resolve_template_dir",
-           "write_pdf"]
+__all__ = ["ReportArtifacts", "build_report", "make_context"]
 
-#: Name of the main template; a user template directory may override it (or only ``macros.html.j2``).
-TEMPLATE = "report.html.j2"
-#: Name of the stylesheet (screen + print), looked up in the template directory first.
-CSS = "report.css"
-
-_PKG = Path(__file__).resolve().parent
 #: Significant digits of the numbers in results.json (as printed in the report).
 RESULTS_DIGITS = 4
 #: Matrix entries below this fraction of their matrix's largest entry are written as 0 in
@@ -93,198 +78,6 @@ class ReportArtifacts:
         for p in (self.html, self.pdf, self.results, self.environment, *self.figures):
             if p is not None:
                 yield p.relative_to(self.out_dir)
-
-
-class _ConfinedLoader:
-    """A ``jinja2.FileSystemLoader`` of one user directory that refuses templates whose real
-    path (after symbolic links) lies outside it, so a shared template folder cannot pull
-    ``~/.ssh/id_rsa`` into the report through a link."""
-
-    def __init__(self, directory: Path):
-        import jinja2
-
-        self.root = Path(os.path.realpath(directory))
-        self.inner = jinja2.FileSystemLoader(str(directory))
-
-    def __getattr__(self, name: str) -> Any:
-        return getattr(self.inner, name)
-
-    def load(self, environment: Any, name: str, globals: Any = None) -> Any:
-        import jinja2
-
-        return jinja2.BaseLoader.load(self, environment, name, globals)  # through get_source below
-
-    def get_source(self, environment: Any, template: str) -> tuple[str, str, Any]:
-        import jinja2
-
-        source, filename, uptodate = self.inner.get_source(environment, template)
-        real = Path(os.path.realpath(filename))
-        if real != self.root and self.root not in real.parents:
-            raise jinja2.TemplateNotFound(template)
-        return source, filename, uptodate
-
-
-def _environment(template_dir: Path | None):
-    """The jinja2 environment: always sandboxed (``SandboxedEnvironment``: no attribute access
-    starting with ``_``, no calls of unsafe methods), since user templates may come from a study
-    file written by someone else; built-in templates render identically under it."""
-    import jinja2
-    import jinja2.sandbox
-
-    loaders: list[Any] = []
-    if template_dir is not None:
-        if not Path(template_dir).is_dir():
-            raise InputError("template_dir", f"{template_dir} is not a directory")
-        loaders.append(_ConfinedLoader(Path(template_dir)))
-    loaders.append(jinja2.FileSystemLoader([str(_PKG / "templates"), str(_PKG / "static")]))
-    return jinja2.sandbox.SandboxedEnvironment(
-        loader=jinja2.ChoiceLoader(loaders),
-        autoescape=jinja2.select_autoescape(enabled_extensions=("html", "j2", "htm", "xml"), default=True),
-        undefined=jinja2.StrictUndefined,
-        trim_blocks=False,
-        lstrip_blocks=False,
-        keep_trailing_newline=True,
-    )
-
-
-def resolve_template_dir(cfg: Any, config_path: str | os.PathLike[str] | None = None,
-                         template_dir: str | os.PathLike[str] | None = None,
-                         argument: str = "template_dir") -> Path | None:
-    """The user template directory of a report, checked against the template trust model.
-
-    Parameters
-    ----------
-    cfg : StudyConfig
-    config_path : path, optional
-        The study file; ``report.template_dir`` is relative to its folder (default: the working
-        directory).
-    template_dir : path, optional
-        A directory given by the caller (the CLI's ``--template-dir``); it wins over the config
-        and may be anywhere.
-    argument : str
-        Name of the caller's argument, for the error message.
-
-    Returns
-    -------
-    pathlib.Path or None
-
-    Raises
-    ------
-    InputError
-        ``<argument>: ...`` when the caller's directory does not exist.
-    ConfigError
-        ``report.template_dir: ...`` when the config's directory does not exist or, after
-        symbolic links, lies outside the study file's folder (the schema already refuses
-        absolute paths and ``..``).
-    """
-    if template_dir is not None:
-        tdir = Path(template_dir)
-        if not tdir.is_dir():
-            raise InputError(argument, f"{tdir} is not a directory")
-        return tdir
-    rel = cfg.report.template_dir if cfg.report is not None else None
-    if rel is None:
-        return None
-    base = Path(config_path).parent if config_path is not None else Path(".")
-    tdir = base / rel
-    root, real = Path(os.path.realpath(base)), Path(os.path.realpath(tdir))
-    if real != root and root not in real.parents:
-        raise ConfigError("report.template_dir", f"{rel} resolves to {real}, outside the study file's folder {root}")
-    if not tdir.is_dir():
-        raise ConfigError("report.template_dir", f"{tdir} is not a directory")
-    return tdir
-
-
-def _css(env) -> str:
-    source, _, _ = env.loader.get_source(env, CSS)
-    return source
-
-
-def render_html(context: Mapping[str, Any], *, template_dir: Path | None = None,
-                template_field: str = "template_dir") -> str:
-    """Render the report template with autoescaping, in a sandbox.
-
-    Parameters
-    ----------
-    context : mapping
-        Template context (see :func:`lqgltr.report.context.assemble`); ``figures`` maps a figure
-        id to a dict with ``id``, ``number``, ``title``, ``caption`` and either ``svg`` (markup
-        made by lqgltr, inserted unescaped) or ``file``.
-    template_dir : path, optional
-        Directory searched before the built-in templates.
-    template_field : str
-        What supplied ``template_dir``, named by the error a bad user template raises.
-
-    Raises
-    ------
-    InputError
-        ``<template_field>: ...`` when a user template is invalid or tries an operation the
-        sandbox refuses (``{{ ''.__class__ }}``, calling ``os`` functions, ...).
-    """
-    import jinja2
-    import jinja2.sandbox
-    from markupsafe import Markup
-
-    env = _environment(template_dir)
-    ctx = dict(context)
-    # The stylesheet comes from the template directory (ours or the user's), like the templates
-    # themselves; it is inserted verbatim into <style> (entities are not decoded there).
-    ctx["css"] = Markup(ctx["css"] if ctx.get("css") is not None else _css(env))
-    figs = {}
-    for k, f in dict(ctx.get("figures", {})).items():
-        f = dict(f)
-        if f.get("svg"):
-            f["svg"] = Markup(f["svg"])  # our own matplotlib output, not user text
-        figs[k] = f
-    ctx["figures"] = figs
-    try:
-        return env.get_template(TEMPLATE).render(**ctx)
-    except jinja2.TemplateError as exc:
-        if template_dir is None:
-            raise  # a built-in template: an internal error
-        kind = "unsafe operation refused" if isinstance(exc, jinja2.sandbox.SecurityError) else type(exc).__name__
-        raise InputError(template_field, f"template {getattr(exc, 'name', None) or TEMPLATE}: {kind}: {exc}") from None
-
-
-def _load_campaign(campaign: Any, cfg: Any, existing: Path | None) -> Mapping[str, Any] | None:
-    """A campaign summary as a mapping, from an object, a mapping, a path, or the config."""
-
-    src = campaign
-    if src is None and cfg.report is not None and cfg.report.campaign_results is not None:
-        src = cfg.report.campaign_results
-    if src is None and existing is not None:
-        for name in ("campaign.json", "summary.json"):
-            cand = Path(existing) / name
-            if cand.is_file():
-                src = cand
-                break
-    return _json_source(src, "summary.json", "report.campaign_results")
-
-
-def _json_source(src: Any, name: str, field: str) -> Mapping[str, Any] | None:
-    """A result given as an object (``to_json_dict``), a mapping, a JSON file or a directory
-    holding ``name``; None stays None."""
-    if src is None:
-        return None
-    if hasattr(src, "to_json_dict"):
-        return src.to_json_dict()
-    if isinstance(src, Mapping):
-        return src
-    p = Path(src)
-    return read_json_object(p / name if p.is_dir() else p, field)
-
-
-def _load_fidelity(fidelity: Any, existing: Path | None) -> Mapping[str, Any] | None:
-    """``fidelity.json`` of ``lqgltr calibrate`` as a mapping: given (object, mapping or path), or
-    found as ``fidelity/fidelity.json`` in the report directory."""
-    src = fidelity
-    if src is None and existing is not None and (Path(existing) / "fidelity" / "fidelity.json").is_file():
-        src = Path(existing) / "fidelity" / "fidelity.json"
-    if hasattr(src, "to_json_dict"):
-        # through the file's serialization: the report rounds once from what `lqgltr calibrate`
-        # writes, so an object and its fidelity.json give the same bytes (no double rounding)
-        return json.loads(dumps_json(src.to_json_dict(), digits=FIDELITY_DIGITS))
-    return _json_source(src, "fidelity.json", "fidelity")
 
 
 def _mission_spec(cfg: Any) -> Any:
@@ -412,8 +205,8 @@ def _build_report(cfg: Any, out_dir: Any, *args: Any, design: Any, simulation: A
             raise ValueError("counterpart_simulation: given without simulation (the study plant's Table1Result)")
         elif counterpart_simulation is None:
             counterpart_simulation = _simulate_counterpart(cfg, design)
-    camp = _load_campaign(campaign, cfg, Path(existing) if existing is not None else Path(out_dir))
-    fid = _load_fidelity(fidelity, Path(existing) if existing is not None else Path(out_dir))
+    camp = load_campaign(campaign, cfg, Path(existing) if existing is not None else Path(out_dir))
+    fid = load_fidelity(fidelity, Path(existing) if existing is not None else Path(out_dir))
     if rspec.pdf and margin_sweeps is not None:
         preload_pdf()  # while the margin-vs-ρ data is still being computed beside this process
 
@@ -487,7 +280,7 @@ def _margin_sweeps(design: Any) -> Callable[[], list[Any]]:
     missions and builds the context; returns a function that waits for it (one per plant, in
     order). In this process instead when only one figure worker is allowed
     (:data:`FIGURE_WORKERS_ENV` = 1), without fork, or when the child fails."""
-    if _figure_workers(2) < 2 or "fork" not in multiprocessing.get_all_start_methods():
+    if figure_workers(2) < 2 or "fork" not in multiprocessing.get_all_start_methods():
         return lambda: [plant_margin_sweep(pd) for pd in design.plants]
     ctx = multiprocessing.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
@@ -592,8 +385,8 @@ def _context(
     if simulation is not None:
         mctx = mission_section(_mission_spec(cfg), simulation, campaign, table0=dctx["next_table"],
                                counterpart=counterpart, seed=cfg.seed)
-    env = _environment(template_dir)
-    ctx = C.assemble(cfg=cfg, design=design, design_ctx=dctx, mission_ctx=mctx, provenance=prov, css=_css(env))
+    ctx = C.assemble(cfg=cfg, design=design, design_ctx=dctx, mission_ctx=mctx, provenance=prov,
+                     css=stylesheet(template_dir))
     specs = list(ctx.pop("figure_list"))
     results: dict[str, Any] = {
         "study": cfg.name,

@@ -82,8 +82,8 @@ def assumptions_table(sections: Sequence[tuple[str, Any]], number: str) -> tuple
     for prefix, model in sections:
         if model is None:
             continue
-        for name, field in type(model).model_fields.items():
-            desc = (field.description or "").strip()
+        for name, fld in type(model).model_fields.items():
+            desc = (fld.description or "").strip()
             value = getattr(model, name)
             if hasattr(value, "model_fields"):
                 sub, subdata = assumptions_table([(f"{prefix}.{name}", value)], number)

@@ -101,7 +101,7 @@ def _count(k: int, what: str) -> str:
 
 def _squaring(pd: Any, sem: dict[str, str], st: list[str]) -> dict[str, Any] | None:
     d, res = pd.data, pd.ltr
-    n, m, p = d.A.shape[0], d.B.shape[1], d.C.shape[0]
+    m, p = d.B.shape[1], d.C.shape[0]
     dummy = res.dummy_columns
     z = np.asarray(pd.zeros.zeros)
     ztxt = ", ".join(_zero_text(v, getattr(pd, "dt", None)) for v in z) if z.size else "none"

@@ -27,7 +27,7 @@ from lqgltr.report.context import ReportFigure
 from lqgltr.report.figures import figure_size, figure_to_png, figure_to_svg
 from lqgltr.report.pdf import PendingImages, figure_url
 
-__all__ = ["FIGURE_WORKERS_ENV", "FIGURE_WORKERS_MAX", "PDF_DPI", "FigureStep", "draw_figures"]
+__all__ = ["FIGURE_WORKERS_ENV", "FIGURE_WORKERS_MAX", "PDF_DPI", "FigureStep", "draw_figures", "figure_workers"]
 
 #: Resolution of the PNG figures of the PDF [dots per inch] (the figures are 6.4 in wide).
 PDF_DPI = 200
@@ -54,7 +54,7 @@ def _draw_one(spec: ReportFigure, png: bool) -> tuple[str, bytes | None]:
     return svg, data
 
 
-def _figure_workers(count: int, *, beside: bool = False) -> int:
+def figure_workers(count: int, *, beside: bool = False) -> int:
     """Processes for ``count`` figures: :data:`FIGURE_WORKERS_ENV` if set, else one per usable
     core (``beside``: one core fewer, at least 1, for the work the calling process does
     meanwhile), at most :data:`FIGURE_WORKERS_MAX`."""
@@ -106,7 +106,7 @@ class FigureStep:
         self.png = bool(png)
         pooled_min = 2
         if workers is None:
-            workers = _figure_workers(len(self.specs), beside=beside)
+            workers = figure_workers(len(self.specs), beside=beside)
             if beside and os.environ.get(FIGURE_WORKERS_ENV, "").strip() != "1":
                 pooled_min = 1
         if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
