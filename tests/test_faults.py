@@ -130,7 +130,7 @@ def test_disk_full_during_index_write_then_resume(tmp_path, monkeypatch):
     on_disk = sorted(p.name for p in (out / "chunks").glob("*.npz"))
     assert sorted(e["file"] for e in index["chunks"].values()) == on_disk and len(on_disk) == 8
     assert all("job" in e and "runs" in e for e in index["chunks"].values())
-    fresh = monte_carlo({}, None, _camp(), out_dir=tmp_path / "fresh", batch_fn=standin_batch)
+    monte_carlo({}, None, _camp(), out_dir=tmp_path / "fresh", batch_fn=standin_batch)
     assert (out / "summary.json").read_bytes() == (tmp_path / "fresh" / "summary.json").read_bytes()
     assert _leftovers(out, out / "chunks") == []
 

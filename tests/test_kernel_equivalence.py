@@ -11,6 +11,7 @@ the same source with the flags of setup.py into a temporary directory, so it alw
 from __future__ import annotations
 
 import ctypes
+import os
 import shutil
 import subprocess
 import sys
@@ -114,6 +115,8 @@ def test_compiled_ekf_step_is_bitwise_the_numba_one(lib):
 def test_numba_kernel_is_loaded_only_without_the_compiled_one():
     """With the compiled kernel built, running a mission imports neither numba nor its kernel."""
     if not native.available():
+        if os.environ.get("CI", "").lower() == "true":  # .ci/run's pip install -e . builds it
+            pytest.fail("the compiled extension is not built, though CI installs the package")
         pytest.skip("the compiled extension is not built in this tree (pip install . builds it)")
     code = ("import sys\nfrom lqgltr.mission import MissionSpec, run_mission\n"
             "from lqgltr.mission.reference import reference_controllers\n"

@@ -32,6 +32,8 @@ def _bytes(tmp_path) -> bytes:
 
 def test_same_bytes_with_and_without_the_system_subsetter(tmp_path, monkeypatch):
     if getattr(wp_fonts, "harfbuzz_subset", None) is None:
+        if os.environ.get("CI", "").lower() == "true":  # .ci/run installs chromium, which brings it
+            pytest.fail("libharfbuzz-subset is missing in CI: the with/without comparison did not run")
         pytest.skip("libharfbuzz-subset is not on this machine (.ci/run installs chromium, which brings it)")
     with_lib = _bytes(tmp_path)
     monkeypatch.setattr(wp_fonts, "harfbuzz_subset", None)  # a machine without the library

@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from lqgltr._cpus import THREADS_ENV, thread_budget, usable_cpus
 from lqgltr.campaign.seeds import run_seeds
 from lqgltr.campaign.store import ChunkStore, chunk_key
 
@@ -213,13 +214,13 @@ def _run_pickled(blob: bytes, seed: int, start: int, stop: int) -> dict[str, np.
 
 @contextlib.contextmanager
 def _worker_threads(workers: int) -> Iterator[None]:
-    """Children started inside share the cores: ``cpu_count // workers`` numba threads each
+    """Children started inside share the cores: ``usable_cpus // workers`` numba threads each
     (the batched kernel parallelizes over runs) and one BLAS/OpenMP thread."""
     names = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
     old = {k: os.environ.get(k) for k in names}
     for k in names:
         os.environ[k] = "1"
-    os.environ["NUMBA_NUM_THREADS"] = str(max(1, (os.cpu_count() or 1) // workers))
+    os.environ[THREADS_ENV] = str(max(1, usable_cpus() // workers))
     try:
         yield
     finally:
@@ -308,24 +309,14 @@ class _LocalPool:
             pool, pending = self.submit_all(sorted(lost, key=lambda t: t.key))
 
 
-def in_process_threads() -> int:
-    """Task threads of the in-process executor: ``NUMBA_NUM_THREADS`` if set, else the usable
-    CPUs (what :mod:`lqgltr.mission.run` would give one batch)."""
-    env = os.environ.get("NUMBA_NUM_THREADS", "").strip()
-    if env.isdigit():
-        return max(1, int(env))
-    n = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    return max(1, int(n or 1))
-
-
 def _iter_threads(batch_fn: BatchFn, jobs: Mapping[str, MissionJob], tasks: Sequence[Task],
                   seed: int) -> Iterator[tuple[Task, dict[str, np.ndarray]]]:
-    """Finished chunks in task order, computed in this process on :func:`in_process_threads`
-    threads, one task per thread at a time, each batch with one kernel thread
+    """Finished chunks in task order, computed in this process on
+    :func:`lqgltr._cpus.thread_budget` threads (what one batch would get), one task per thread at a time, each batch with one kernel thread
     (:func:`_worker_threads`): a batch's Python work (setup, metrics) overlaps the other
     threads' kernels, which release the GIL, and the threads balance the chunks between them.
     A task's numbers do not depend on the thread that runs it."""
-    n = min(in_process_threads(), len(tasks))
+    n = min(thread_budget(), len(tasks))
     if n == 1:
         yield from ((t, run_chunk(batch_fn, jobs[t.job], seed, t.start, t.stop)) for t in tasks)
         return

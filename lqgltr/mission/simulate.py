@@ -9,12 +9,12 @@ numbers in reused output slots. See docs/mission.md.
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+from lqgltr._cpus import thread_budget
 from lqgltr._lazy import lazy_module
 from lqgltr.errors import InputError
 from lqgltr.mission import layout as L
@@ -40,11 +40,9 @@ def kernel_simulate() -> Callable[..., None]:
 
 
 def kernel_threads(runs: int) -> int:
-    """Threads for a batch: ``NUMBA_NUM_THREADS`` (set per campaign worker), else the usable CPUs
-    (numba's own default for that variable)."""
-    env = os.environ.get("NUMBA_NUM_THREADS", "").strip()
-    n = int(env) if env.isdigit() else len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    return max(1, min(runs, int(n or 1)))
+    """Threads for a batch of ``runs``: :func:`lqgltr._cpus.thread_budget` (``NUMBA_NUM_THREADS``,
+    set per campaign worker, else the usable CPUs), at most one per run."""
+    return max(1, min(runs, thread_budget()))
 
 
 def simulate_runs(spec: MissionSpec, ctl: MissionControllers, su: MissionSetup, x0: np.ndarray, current: bool,

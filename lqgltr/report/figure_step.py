@@ -22,6 +22,7 @@ import re
 from collections.abc import Sequence
 from typing import Any, Self
 
+from lqgltr._cpus import usable_cpus
 from lqgltr.errors import InputError
 from lqgltr.report.context import ReportFigure
 from lqgltr.report.figures import figure_size, figure_to_png, figure_to_svg
@@ -63,10 +64,7 @@ def figure_workers(count: int, *, beside: bool = False) -> int:
         if not env.isdigit() or int(env) < 1:
             raise InputError(FIGURE_WORKERS_ENV, f"expected a positive integer, got {env!r}")
         return max(1, min(count, int(env)))
-    try:
-        cpus = len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        cpus = os.cpu_count() or 1
+    cpus = usable_cpus()
     return max(1, min(count, cpus - 1 if beside else cpus, FIGURE_WORKERS_MAX))
 
 
