@@ -23,7 +23,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-ROOT = Path(__file__).resolve().parents[1]
+from _repo import ROOT
 
 
 def shared_baselines() -> Path:
@@ -42,7 +42,7 @@ def shared_baselines() -> Path:
     folder = Path(env) if env else ROOT.parent / "shared" / "baselines"
     if not env and not (folder / "design_fair.py").is_file():  # a git worktree: next to the main checkout
         common = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--path-format=absolute", "--git-common-dir"],
-                                capture_output=True, text=True).stdout.strip()
+                                capture_output=True, text=True, check=False).stdout.strip()
         if common and (Path(common).parent.parent / "shared" / "baselines" / "design_fair.py").is_file():
             folder = Path(common).parent.parent / "shared" / "baselines"
     if not (folder / "design_fair.py").is_file():
@@ -57,9 +57,9 @@ def shared_baselines() -> Path:
 
 class _NoSlycot(importlib.abc.MetaPathFinder):
     def find_spec(self, name: str, path: Any = None, target: Any = None) -> None:
+        """Refuse slycot; for every other module fall through (None: the next finder looks)."""
         if name == "slycot" or name.startswith("slycot."):
             raise ImportError("slycot blocked by the benchmark (the without-slycot run)")
-        return None
 
 
 def block_slycot() -> None:
@@ -94,7 +94,7 @@ def run_both_slycot_states(script: str, child_args: Sequence[str], argv: Sequenc
         if state == "on" and extra:
             env["PYTHONPATH"] = os.pathsep.join(p for p in (extra, env.get("PYTHONPATH", "")) if p)
         proc = subprocess.run([sys.executable, script, "--child-slycot", state, *child_args],
-                              env=env, text=True, capture_output=True)
+                              env=env, text=True, capture_output=True, check=False)
         sys.stdout.write(proc.stdout)
         sys.stderr.write(proc.stderr[-4000:])
         status = max(status, proc.returncode)

@@ -26,28 +26,40 @@ stable (small-gain theorem). BLAS runs single-threaded (set before numpy is impo
 
 from __future__ import annotations
 
+import argparse
 import os
+import sys
+
+from _repo import ROOT  # noqa: F401 - first: this checkout's lqgltr on sys.path
 
 # Single-threaded BLAS for both libraries: on a shared machine OpenBLAS thread oversubscription
 # makes a 200x200 eigendecomposition 10-40x slower and the timings meaningless.
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+    """The command line (parsed before the heavy imports, so ``--help`` is instant)."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="sizes 5, 20, 50 and the 3x3 n = 40 row, 2 repeats")
+    ap.add_argument("--seed", type=int, default=20240601)
+    ap.add_argument("--slycot-dir", help="a folder holding slycot (pip install --target DIR slycot) for the 'on' run")
+    ap.add_argument("--child-slycot", choices=("on", "off"), help=argparse.SUPPRESS)
+    return ap.parse_args(argv)
 
-import _fair  # noqa: E402
+
+ARGS = parse_args() if __name__ == "__main__" else None
+
+import _fair
 
 STATE = _fair.child_slycot_state(sys.argv)  # blocks slycot before python-control is imported
 
-import argparse  # noqa: E402
-import platform  # noqa: E402
+import platform
 
-import control  # noqa: E402
-import numpy as np  # noqa: E402
+import control
+import numpy as np
 
-from lqgltr.analysis import disk_margins, peak_gain, sigma  # noqa: E402
+from lqgltr.analysis import disk_margins, peak_gain, sigma
 
 SIZES = (5, 10, 20, 50, 100, 200)
 #: Grid densities tried for python-control, ascending (points of logspace(-2, 3, N)).
@@ -144,13 +156,7 @@ def child(quick: bool, seed: int) -> None:
               f"{t_pc / t_us:.2f}x (goal >= 3x)")
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="sizes 5, 20, 50 and the 3x3 n = 40 row, 2 repeats")
-    ap.add_argument("--seed", type=int, default=20240601)
-    ap.add_argument("--slycot-dir", help="a folder holding slycot (pip install --target DIR slycot) for the 'on' run")
-    ap.add_argument("--child-slycot", choices=("on", "off"), help=argparse.SUPPRESS)
-    args = ap.parse_args()
+def main(args: argparse.Namespace) -> int:
     if args.child_slycot:
         child(args.quick, args.seed)
         return 0
@@ -160,4 +166,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(main(ARGS))

@@ -46,8 +46,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-
-ROOT = Path(__file__).resolve().parents[1]
+from _repo import ROOT
 
 
 def _load() -> str:

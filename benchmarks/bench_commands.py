@@ -6,10 +6,11 @@ Each command runs as ``python -m lqgltr.cli CMD studies/remus_platoon.yaml --out
 interpreter; for ``report``, ``TMP`` first gets the committed report's ``campaign/`` and
 ``fidelity/`` (as ``reports/remus_platoon`` has them, so the report is the paper's, with its
 intervals, sweeps and the fidelity section), (warm: one untimed run first fills the caches), ``--repeat`` times (median). It prints
-the wall time, the CPU time of the whole process tree (``getrusage(RUSAGE_CHILDREN)``: figure
-workers included) and, beside them, the load average and the CPU steal: on a shared or stolen
-machine only the CPU column means something, and ``goal / wall`` is printed only as a ratio to
-read with that line. ``--baseline DIR`` runs the same commands of another source tree (e.g. a
+for each command the wall time, the CPU time of the whole process tree
+(``getrusage(RUSAGE_CHILDREN)``: figure workers included), the 1-minute load average over its
+runs and the ratio of each time to the goal (``time / goal``: <= 1 meets it), then one summary
+table of the three; the load and the CPU steal are printed before and after. On a shared or
+stolen machine only the CPU column means something; the goal is a wall time on a quiet machine. ``--baseline DIR`` runs the same commands of another source tree (e.g. a
 ``git archive`` of main with its compiled kernel copied in) alternately with this one.
 ``--quick``: ``simulate`` and ``design``, one timed run each.
 
@@ -29,11 +30,10 @@ import tempfile
 import time
 from pathlib import Path
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-
 import _fair
+from _repo import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
+#: Issue 23's goals, warm, wall seconds on a quiet 2-core machine.
 GOALS = {"simulate": 1.5, "design": 2.0, "report": 8.0}
 
 
@@ -70,18 +70,28 @@ def main() -> int:
     repeat = 1 if args.quick else args.repeat
     trees = [("this tree", ROOT)] + ([("baseline", args.baseline.resolve())] if args.baseline else [])
     print(f"bench_commands: {_fair.machine_line()}")
+    rows = []
     for command in commands:
         for _, tree in trees:
             run(tree, command)  # warm the caches (numba, matplotlib, fontconfig)
         got: dict[str, list[tuple[float, float]]] = {label: [] for label, _ in trees}
+        loads = []
         for _ in range(repeat):
             for label, tree in trees:
                 got[label].append(run(tree, command))
+                loads.append(os.getloadavg()[0])
+        goal = GOALS[command]
         for label, rs in got.items():
             wall = statistics.median(r[0] for r in rs)
             cpu = statistics.median(r[1] for r in rs)
-            print(f"warm `lqgltr {command}` ({label}): {wall:.2f} s wall, {cpu:.2f} s CPU (process tree), median of "
-                  f"{repeat}; goal {GOALS[command]:.1f} s: ratio goal / CPU {GOALS[command] / cpu:.2f}")
+            load = f"{min(loads):.1f}-{max(loads):.1f}"
+            rows.append((command, label, wall, cpu, load))
+            print(f"warm `lqgltr {command}` ({label}): {wall:.2f} s wall = {wall / goal:.2f}x the goal, {cpu:.2f} s CPU "
+                  f"(process tree) = {cpu / goal:.2f}x, load {load}, median of {repeat}; goal (issue 23) {goal:.1f} s")
+    print(f"{'command':<10} {'tree':<10} {'goal [s]':>8} {'wall [s]':>8} {'/ goal':>6} {'CPU [s]':>8} {'/ goal':>6}  load")
+    for command, label, wall, cpu, load in rows:
+        goal = GOALS[command]
+        print(f"{command:<10} {label:<10} {goal:8.1f} {wall:8.2f} {wall / goal:6.2f} {cpu:8.2f} {cpu / goal:6.2f}  {load}")
     print(f"  after: {_fair.machine_line()}")
     return 0
 

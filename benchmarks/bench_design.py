@@ -30,23 +30,37 @@ BLAS runs on one thread (``OMP_NUM_THREADS=1`` unless set).
 
 from __future__ import annotations
 
+import argparse
 import os
+import sys
+from functools import partial
+
+from _repo import ROOT  # noqa: F401 - first: this checkout's lqgltr on sys.path
 
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+    """The command line (parsed before the heavy imports, so ``--help`` is instant)."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true",
+                    help="3 interleaved rounds, the per-rho Kalman rows at n = 5 and 40, no margins-table row")
+    ap.add_argument("--slycot-dir", help="a folder holding slycot (pip install --target DIR slycot) for the 'on' run")
+    ap.add_argument("--child-slycot", choices=("on", "off"), help=argparse.SUPPRESS)
+    return ap.parse_args(argv)
 
-import _fair  # noqa: E402
+
+ARGS = parse_args() if __name__ == "__main__" else None
+
+import _fair
 
 STATE = _fair.child_slycot_state(sys.argv)  # blocks slycot before python-control is imported
 
-import time  # noqa: E402
-import warnings  # noqa: E402
+import time
+import warnings
 
-import numpy as np  # noqa: E402
+import numpy as np
 
 
 def fair_config(base):
@@ -144,14 +158,14 @@ def per_rho_kalman(sizes: tuple[int, ...]) -> None:
                 runs.append((time.process_time() - t0) / 10 * 1e3)
             return float(np.median(runs))
 
-        ours_ms = per_call(lambda: kalman(A, C, W=W, V=V, check=False))
-        base_ms = per_call(lambda: control.lqe(A, G, C, W, V, method="scipy"))
+        ours_ms = per_call(partial(kalman, A, C, W=W, V=V, check=False))
+        base_ms = per_call(partial(control.lqe, A, G, C, W, V, method="scipy"))
         L_ours = kalman(A, C, W=W, V=V, check=False).L
         L_base = np.asarray(control.lqe(A, G, C, W, V, method="scipy")[0])
         assert np.allclose(L_ours, L_base, rtol=1e-6, atol=1e-9), "kalman and control.lqe disagree"
         line = f"  {n:4d}   {ours_ms:19.2f}   {base_ms:19.2f}   {base_ms / ours_ms:4.2f}x"
         if sly:
-            sly_ms = per_call(lambda: control.lqe(A, G, C, W, V, method="slycot"))
+            sly_ms = per_call(partial(control.lqe, A, G, C, W, V, method="slycot"))
             line += f"   {sly_ms:20.2f}   {sly_ms / ours_ms:4.2f}x"
         print(line)
     print("  ratio = control.lqe time / kalman time (> 1: kalman is faster); the same gains to 1e-6")
@@ -168,13 +182,13 @@ def child(quick: bool) -> None:
         big_square_up()
 
 
-def main() -> int:
+def main(args: argparse.Namespace) -> int:
     if STATE is not None:
-        child("--quick" in sys.argv)
+        child(args.quick)
         return 0
     print(f"bench_design: {_fair.machine_line()}")
-    return _fair.run_both_slycot_states(os.path.abspath(__file__), ["--quick"] if "--quick" in sys.argv else [], sys.argv)
+    return _fair.run_both_slycot_states(os.path.abspath(__file__), ["--quick"] if args.quick else [], sys.argv)
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(main(ARGS))

@@ -6,8 +6,10 @@ Cold = a fresh interpreter whose numba cache is an empty temporary directory
 (``NUMBA_CACHE_DIR``), so every compiled kernel is compiled, as on a fresh install; warm = the
 same command again with that cache filled. Both run the real console command in a subprocess
 (imports, design, the 12 Table 1 missions on both plants, writing the results) and report wall
-and CPU time (user + system of the child). Goal (issue 14): cold <= 15 s wall on 2 cores, warm
-<= 3 s. The compile share is cold CPU minus warm CPU; the numba kernel's own compile is shown
+and CPU time (user + system of the child). Goal (issue 23): the first ``simulate`` after install
+<= 3 s (the cold run; wall on a quiet 2-core machine, so the CPU time and the load average are
+printed beside it, and the ratio time / goal of both: <= 1 meets it); issue 14's were cold <= 15 s
+wall, warm <= 3 s. The compile share is cold CPU minus warm CPU; the numba kernel's own compile is shown
 by ``--profile-compile`` (numba's compile events, per compiled function).
 
 The command uses the compiled mission kernel when it is built (``pip install .``; see
@@ -28,13 +30,16 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from _repo import ROOT
+
+#: Issue 23: the first ``lqgltr simulate`` after install, in seconds.
+GOAL_FIRST_S = 3.0
 
 
 def _run(cmd: list[str], env: dict) -> tuple[float, float, int]:
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    res = subprocess.run(cmd, env=env, cwd=ROOT, capture_output=True, text=True, timeout=1800)
+    res = subprocess.run(cmd, env=env, cwd=ROOT, capture_output=True, text=True, timeout=1800, check=False)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -59,7 +64,8 @@ def _profile_compile(env: dict) -> list[tuple[str, float]]:
         "    if ev.is_start: starts[k] = ts\n"
         "    else: print(f'{k}\\t{ts - starts[k]:.2f}')\n"
     )
-    res = subprocess.run([sys.executable, "-c", code], env=env, cwd=ROOT, capture_output=True, text=True, timeout=1800)
+    res = subprocess.run([sys.executable, "-c", code], env=env, cwd=ROOT, capture_output=True, text=True, timeout=1800,
+                         check=False)
     rows = []
     for line in res.stdout.splitlines():
         name, sec = line.split("\t")
@@ -90,7 +96,7 @@ def main(argv: list[str] | None = None) -> int:
         cmd = [sys.executable, "-m", "lqgltr.cli", "simulate", str(args.study), "--out"]
         load0 = os.getloadavg()[0]
         kind = subprocess.run([sys.executable, "-c", "from lqgltr.mission import native; print(native.available())"],
-                              env=env, cwd=ROOT, capture_output=True, text=True).stdout.strip() == "True"
+                              env=env, cwd=ROOT, capture_output=True, text=True, check=False).stdout.strip() == "True"
         cold, warm, n_cache = _pair(cmd, env, tmp, "installed")
         numba_pair = None if args.quick or not kind else _pair(cmd, {**env, "LQGLTR_KERNEL": "numba"}, tmp, "numba")
         prof = []
@@ -113,7 +119,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  numba kernel (LQGLTR_KERNEL=numba): cold {nc[0]:6.1f} s wall, {nc[1]:6.1f} s CPU ({nfiles} cache files); "
               f"warm {nw[0]:6.1f} s wall, {nw[1]:6.1f} s CPU")
         print(f"  cold ratio compiled / numba kernel: {cold[0] / nc[0]:.2f} wall, {cold[1] / nc[1]:.2f} CPU")
-    print("  goals (issue 14): cold <= 15 s wall, warm <= 3 s wall")
+    print(f"goal (issue 23): the first simulate after install <= {GOAL_FIRST_S:g} s: cold {cold[0]:.2f} s wall = "
+          f"{cold[0] / GOAL_FIRST_S:.2f}x the goal, {cold[1]:.2f} s CPU = {cold[1] / GOAL_FIRST_S:.2f}x; "
+          f"{'met' if cold[0] <= GOAL_FIRST_S else 'NOT met'} on the wall, which counts only on a quiet machine "
+          f"(load average {load0:.1f} -> {load1:.1f})")
+    print("  issue 14's goals: cold <= 15 s wall, warm <= 3 s wall")
     for name, sec in prof:
         print(f"    compile {name:24s} {sec:6.2f} s wall (including its callees)")
     if args.json is not None:

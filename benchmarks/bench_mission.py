@@ -37,6 +37,18 @@ import subprocess
 import tempfile
 import time
 
+from _repo import ROOT  # noqa: F401 - first: this checkout's lqgltr on sys.path
+
+
+def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+    """The command line (parsed before the heavy imports, so ``--help`` is instant)."""
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quick", action="store_true", help="smaller batches, one repeat")
+    return ap.parse_args(argv)
+
+
+ARGS = parse_args() if __name__ == "__main__" else None
+
 import numpy as np
 import scipy.linalg as sla
 from scipy.integrate import solve_ivp
@@ -114,7 +126,7 @@ def rk4_batch_rate(ctl, n: int, T: float = T_SIM, dt: float = 0.1) -> float:
         dx[:, 6] = -x[:, 0]
         return dx
 
-    steps = int(round(T / dt))
+    steps = round(T / dt)
     t0 = time.process_time()
     for _ in range(steps):
         psid = np.arctan2(WAYPOINT[1] - x[:, 5], WAYPOINT[0] - x[:, 4])
@@ -162,7 +174,7 @@ def floor_ns() -> tuple[float, float] | None:
             fh.write(_FLOOR_C)
         try:
             subprocess.run([cc, "-O2", "-ffp-contract=off", src, "-o", exe, "-lm"], check=True, capture_output=True)
-            out = subprocess.run([exe], capture_output=True, text=True).stdout.split()
+            out = subprocess.run([exe], capture_output=True, text=True, check=True).stdout.split()
         except (OSError, subprocess.CalledProcessError):
             return None
     return float(out[0]), float(out[1])
@@ -200,10 +212,7 @@ def kernel_comparison(ctl, spec: MissionSpec, runs: int, repeat: int) -> None:
           f"-> compiled / numba time ratio {tc / tn:.2f} (goal <= 1.2); outputs bitwise equal: {same}")
 
 
-def main(argv: list[str] | None = None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--quick", action="store_true", help="smaller batches, one repeat")
-    args = ap.parse_args(argv)
+def main(args: argparse.Namespace) -> int:
     nb, rep = (20, 1) if args.quick else (100, 2)
     ctl = reference_controllers()
     spec = MissionSpec(field_length=100.0, field_width=405.0, mine_count=20)
@@ -245,7 +254,8 @@ def main(argv: list[str] | None = None) -> None:
     print(f"six Table 1 missions: {time.perf_counter() - t0:.2f} s")
     for r in res.to_json_dict()["table1"]:
         print(f"  {r['scenario']:10s} current={r['current']!s:5s} t_total={r['t_total_min']:.1f} min sigma_tr={np.round(r['sigma_tr'], 2)}")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main(ARGS))

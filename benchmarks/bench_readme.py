@@ -37,7 +37,8 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from _repo import ROOT
+
 STUDY = "studies/remus_platoon.yaml"
 REPORT_OUT = "reports/remus_platoon"
 GOAL_README_S = 60.0

@@ -37,6 +37,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import _repo  # noqa: F401 - first: this checkout's lqgltr on sys.path (benchmarks/_repo.py)
+
 ROOT = Path(__file__).resolve().parents[1]
 #: Issue 14: ``lqgltr report`` of the paper's study, warm.
 TARGET_S = 8.0

@@ -44,6 +44,7 @@ import argparse
 import time
 from pathlib import Path
 
+import _repo  # noqa: F401 - first: this checkout's lqgltr on sys.path (benchmarks/_repo.py)
 import numpy as np
 
 from lqgltr.config import load_study

@@ -24,8 +24,9 @@ import sys
 import time
 from pathlib import Path
 
+from _repo import ROOT
+
 HERE = Path(__file__).resolve().parent
-ROOT = HERE.parent
 
 #: Lines of a benchmark's output that carry its result.
 RESULT_LINE = re.compile(r"ratio|speed-up|speedup|×|\b\d+(\.\d+)?x\b|end to end|warm|cold|goal \(issue", re.IGNORECASE)
