@@ -19,12 +19,12 @@ __all__ = [
     "SYM_TOL",
     "as_matrix",
     "as_vector",
-    "frequencies",
-    "real_number",
     "check_pd",
     "check_psd",
     "check_symmetric",
+    "frequencies",
     "real_array",
+    "real_number",
     "weight",
 ]
 

@@ -24,8 +24,16 @@ from typing import Any
 from lqgltr.errors import ConfigError
 from lqgltr.fidelity.attribution import AttributionResult, attribute, factorial_causes
 from lqgltr.fidelity.calibration import CalibrationResult, calibrate, check_claim_ids
-from lqgltr.fidelity.claims import Cause, Claim, ClaimValue, claim_cases, evaluate, load_claim_set, load_factorials
-from lqgltr.fidelity.config import JSON_DIGITS, CalibrationSpec, study_digest
+from lqgltr.fidelity.claims import (
+    Cause,
+    Claim,
+    ClaimValue,
+    claim_cases,
+    evaluate,
+    load_claim_set,
+    load_factorials,
+)
+from lqgltr.fidelity.config import CalibrationSpec, study_digest
 from lqgltr.fidelity.model import ModelRunner, seed_list
 from lqgltr.fidelity.sensitivity import SensitivityResult, sensitivity_study
 
