@@ -158,15 +158,16 @@ def test_fallback_when_exact_placement_is_impossible(monkeypatch):
     default path falls back to members of R that are minimum phase; explicit zeros still raise.
     The gap is simulated by making the placement step refuse every non-empty target list."""
     import lqgltr.design.squareup as su
+    import lqgltr.design.zero_placement as zp
 
-    real = su._place_last
+    real = zp.place_last
 
     def refuse(A, Baug, C, targets, rng, *names):
         if targets.size:
             raise ValueError("zeros: cannot place (simulated degree gap)")
         return real(A, Baug, C, targets, rng, *names)
 
-    monkeypatch.setattr(su, "_place_last", refuse)
+    monkeypatch.setattr(zp, "place_last", refuse)
     rng = np.random.default_rng(11)
     A, B, C = rng.standard_normal((5, 5)) - 2 * np.eye(5), rng.standard_normal((5, 1)), rng.standard_normal((2, 5))
     Bd = su.square_up(A, B, C, seed=1)
