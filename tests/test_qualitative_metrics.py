@@ -154,17 +154,17 @@ def _semicircle_track(R: float, n_leg: int = 50, n_turn: int = 360):
 
 
 def test_turn_lengths_of_semicircles_are_their_arcs():
-    from lqgltr.mission.metrics import TURN_HEADING_DEG, _turns
+    from lqgltr.mission.turns import TURN_HEADING_DEG, turn_shape
 
     tracks = [_semicircle_track(R) for R in (20.0, 40.0, 20.0)]
     X, Y, psi = (np.stack([t[k] for t in tracks], axis=1) for k in range(3))
     u = np.full(X.shape, 1.5)
-    lengths, spread, speed = _turns(X, Y, psi, u)
+    lengths, spread, speed = turn_shape(X, Y, psi, u)
     # the records more than 20 deg off the lane direction: the arc from 20 to 160 deg, R * 140 deg
     arc = np.radians(180.0 - 2 * TURN_HEADING_DEG)
     assert lengths == pytest.approx([20.0 * arc, 40.0 * arc, 20.0 * arc], rel=2e-3)
     assert spread == pytest.approx((40.0 - 20.0) / (80.0 / 3.0), rel=2e-3)
     assert speed == [0.0, 0.0, 0.0]  # constant speed
     # a straight track has no turn
-    straight = _turns(X[:50], Y[:50], psi[:50], u[:50])
+    straight = turn_shape(X[:50], Y[:50], psi[:50], u[:50])
     assert np.isnan(straight[0]).all() and np.isnan(straight[1])

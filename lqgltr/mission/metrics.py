@@ -34,6 +34,8 @@ options of MissionSpec that change a definition are named there). In short:
 * ``turn_speed_range`` — per vehicle, 95th − 5th percentile of the speed ``u`` in its turns
   [m/s] (section IV, Fig. 5: "vehicles have to increase or decrease their velocity").
 
+The swing counts are in :mod:`lqgltr.mission.hysteresis` and the turn metrics in
+:mod:`lqgltr.mission.turns` (their public names are importable from here as well).
 :func:`batch_metrics` works on a whole batch's outputs; the per-corner windows are index ranges
 of the (sorted) sample times, evaluated with array operations, so the cost per run is a fixed
 number of NumPy calls rather than one per corner and vehicle.
@@ -48,21 +50,21 @@ from typing import Any
 
 import numpy as np
 
-from lqgltr.errors import InputError
 from lqgltr.mission.config import MissionSpec
 from lqgltr.mission.guidance import MissionPath
+from lqgltr.mission.hysteresis import deadband_crossings, reversals
 from lqgltr.mission.layout import COL, RUN_COL, Outputs
+from lqgltr.mission.turns import (
+    OSCILLATION_DEADBAND_DEG,
+    TURN_HEADING_DEG,
+    turn_overshoot,
+    turn_segments,
+    turn_shape,
+)
 
 __all__ = ["OSCILLATION_DEADBAND_DEG", "TURN_HEADING_DEG", "MissionMetrics", "batch_metrics", "deadband_crossings",
            "leg_windows", "reversals", "run_metrics", "turn_segments"]
 
-#: Half-width of the band about a leg's mean heading that a swing must cross, from one side to the
-#: other, to count as an oscillation [deg]: 2 deg, about 1 % of the heading axis of the paper's
-#: Fig. 6 (a 180 deg turn), the smallest swing that figure shows.
-OSCILLATION_DEADBAND_DEG = 2.0
-#: A vehicle is turning while its heading is more than this off the lane direction [deg] (lanes
-#: run along the field's Y axis); a turn is such a run of records turning at least 90 deg.
-TURN_HEADING_DEG = 20.0
 #: Fewest records of a leg window that is scored for oscillation (4 s at the 0.4 s record).
 _MIN_LEG_RECORDS = 10
 
@@ -165,104 +167,6 @@ def _convergence(fe_j: np.ndarray, t: np.ndarray, bounds: np.ndarray, tol: float
     return conv, np.cumsum(marks[:-1]) > 0
 
 
-def deadband_crossings(x: np.ndarray, i0: np.ndarray, i1: np.ndarray, deadband: float) -> np.ndarray:
-    """Per window, how often ``x`` crosses from one side of a band about the window's mean to
-    the other: a Schmitt trigger with thresholds ``mean ± deadband``.
-
-    Window ``k`` is the records ``i0[k] <= i < i1[k]`` (non-empty, non-overlapping). A record
-    above ``mean + deadband`` is on the upper side, below ``mean - deadband`` on the lower side,
-    in between on neither (it keeps the side last seen); a crossing is a change of side. A
-    steady signal, or noise inside the band, gives 0; a drift from one side to the other 1; each
-    period of an oscillation whose amplitude exceeds ``deadband`` 2. This is the hysteresis
-    reversal count of fatigue and signal analysis (ASTM E1049-85, sec. 5.4.2, level crossings with
-    a reset band), about the window's mean.
-
-    Parameters
-    ----------
-    x : ndarray, shape (n,)
-    i0, i1 : ndarray of int, shape (k,)
-        Window bounds, ``0 <= i0 < i1 <= n``.
-    deadband : float
-        Half-width of the band (> 0), in the units of ``x``.
-
-    Returns
-    -------
-    ndarray of int, shape (k,)
-
-    Examples
-    --------
-    >>> t = np.arange(0.0, 20.0, 0.1)
-    >>> int(deadband_crossings(np.sin(t), np.array([0]), np.array([t.size]), 0.5)[0])
-    6
-    """
-    x = np.asarray(x, dtype=float)
-    i0, i1 = np.asarray(i0, dtype=np.int64), np.asarray(i1, dtype=np.int64)
-    if not (deadband > 0):
-        raise InputError("deadband", f"must be > 0, got {deadband!r}")
-    if i0.shape != i1.shape or np.any(i1 <= i0) or np.any(i0 < 0) or np.any(i1 > x.size):
-        raise InputError("i0", "windows must satisfy 0 <= i0 < i1 <= len(x), one i1 per i0")
-    k = i0.size
-    if k == 0:
-        return np.zeros(0, dtype=np.int64)
-    lengths = i1 - i0
-    w = np.repeat(np.arange(k), lengths)
-    idx = np.arange(int(lengths.sum())) + np.repeat(i0 - np.concatenate([[0], np.cumsum(lengths)[:-1]]), lengths)
-    cs = np.concatenate([[0.0], np.cumsum(x)])
-    d = x[idx] - ((cs[i1] - cs[i0]) / lengths)[w]
-    side = np.where(d > deadband, 1, np.where(d < -deadband, -1, 0))
-    nz = side != 0
-    ws, ss = w[nz], side[nz]
-    change = (ws[1:] == ws[:-1]) & (ss[1:] != ss[:-1])
-    return np.bincount(ws[1:][change], minlength=k).astype(np.int64)
-
-
-def reversals(x: np.ndarray, deadband: float) -> int:
-    """Reversals of direction of ``x`` by more than ``deadband`` (hysteresis count).
-
-    Once ``x`` has moved by more than ``deadband`` in one direction, a reversal is counted each
-    time it comes back by more than ``deadband`` from its last extreme (the zig-zag filter of
-    level-crossing and rainflow counting, ASTM E1049-85, sec. 5.4.4, with the range threshold
-    ``deadband``). A monotone response gives 0, an overshoot that comes back 1, each further
-    swing larger than ``deadband`` one more; noise smaller than ``deadband`` none.
-
-    Examples
-    --------
-    >>> int(reversals(np.array([0.0, 1.0, 2.0, 1.5, 3.0, 1.0, 2.0, 0.5]), 0.9))
-    3
-    """
-    x = np.asarray(x, dtype=float)
-    if not (deadband > 0):
-        raise InputError("deadband", f"must be > 0, got {deadband!r}")
-    if x.size < 3:
-        return 0
-    dx = np.diff(x)
-    nz = np.nonzero(dx)[0]
-    if nz.size == 0:
-        return 0
-    sg = np.sign(dx[nz])
-    turns = nz[1:][sg[1:] != sg[:-1]]  # the last index of a monotone run: a local extremum
-    pts = np.concatenate([[x[0]], x[turns], [x[-1]]])  # only extrema can start a reversal
-    n, trend, hi, lo = 0, 0, pts[0], pts[0]
-    for v in pts[1:]:
-        if trend == 0:
-            hi, lo = max(hi, v), min(lo, v)
-            if hi - v > deadband:
-                trend, lo = -1, v
-            elif v - lo > deadband:
-                trend, hi = 1, v
-        elif trend == 1:
-            if v > hi:
-                hi = v
-            elif hi - v > deadband:
-                trend, lo, n = -1, v, n + 1
-        else:
-            if v < lo:
-                lo = v
-            elif v - lo > deadband:
-                trend, hi, n = 1, v, n + 1
-    return n
-
-
 def leg_windows(t: np.ndarray, bounds: np.ndarray, conv: list[list[float]], min_records: int = _MIN_LEG_RECORDS
                 ) -> tuple[np.ndarray, np.ndarray]:
     """Record ranges of the converged legs: after each corner window of :func:`_convergence`
@@ -281,42 +185,6 @@ def leg_windows(t: np.ndarray, bounds: np.ndarray, conv: list[list[float]], min_
     s1 = i1[ok]
     long = s1 - s0 >= max(1, int(min_records))
     return s0[long].astype(np.int64), s1[long].astype(np.int64)
-
-
-def turn_segments(psi: np.ndarray, turning: np.ndarray, min_turn: float = 0.5 * np.pi) -> tuple[np.ndarray, np.ndarray]:
-    """Record ranges ``[s0, s1)`` of the maximal runs of ``turning`` records whose net heading
-    change ``|psi[s1 - 1] - psi[s0]|`` (``psi`` unwrapped) is at least ``min_turn`` [rad]."""
-    m = np.concatenate([[False], np.asarray(turning, dtype=bool), [False]])
-    dm = np.diff(m.astype(np.int8))
-    s0, s1 = np.nonzero(dm == 1)[0], np.nonzero(dm == -1)[0]
-    if s0.size == 0:
-        return s0, s1
-    net = np.abs(psi[s1 - 1] - psi[s0])
-    keep = net >= min_turn
-    return s0[keep], s1[keep]
-
-
-def _turns(X: np.ndarray, Y: np.ndarray, psi: np.ndarray, u: np.ndarray) -> tuple[list[float], float, list[float]]:
-    """``turn_length_m``, ``turn_length_spread`` and ``turn_speed_range`` (module docstring)."""
-    V = X.shape[1]
-    lengths, speed = [], []
-    turning = np.abs(np.cos(psi)) > np.sin(np.radians(TURN_HEADING_DEG))  # lanes run along Y (psi = ±90 deg)
-    L = np.concatenate([np.zeros((1, V)), np.cumsum(np.hypot(np.diff(X, axis=0), np.diff(Y, axis=0)), axis=0)])
-    for j in range(V):
-        s0, s1 = turn_segments(psi[:, j], turning[:, j])
-        if s0.size == 0:
-            lengths.append(float("nan"))
-            speed.append(float("nan"))
-            continue
-        lengths.append(float(np.mean(L[s1 - 1, j] - L[s0, j])))
-        marks = np.zeros(psi.shape[0] + 1, dtype=np.int64)
-        marks[s0] += 1  # runs are separated by at least one record: the indices are distinct
-        marks[s1] -= 1
-        lo, hi = np.percentile(u[np.cumsum(marks[:-1]) > 0, j], [5.0, 95.0])
-        speed.append(float(hi - lo))
-    fin = np.asarray([x for x in lengths if np.isfinite(x)])
-    spread = float((fin.max() - fin.min()) / fin.mean()) if fin.size >= 2 and fin.mean() > 0 else float("nan")
-    return lengths, spread, speed
 
 
 def run_metrics(
@@ -363,7 +231,7 @@ def run_metrics(
         m = conv_mask & on_lane & inside[:, j]
         ss_X.append(float(np.mean(np.abs(rec[m, j, COL["eX"]]))) if m.any() else float("nan"))
         ss_Y.append(float(np.mean(np.abs(rec[m, j, COL["eY"]]))) if m.any() else float("nan"))
-    over, over90, t12, turn_rev = _overshoot(rec, t, corner_t, path, V)
+    over, over90, t12, turn_rev = turn_overshoot(rec, t, corner_t, path, V)
     psi_u = np.unwrap(rec[:, :, COL["psi"]], axis=0) if nv else rec[:, :, COL["psi"]]
     s0, s1 = leg_windows(t, bounds, [conv[j] for j in range(1, V)])
     crossings = [float(np.mean(deadband_crossings(psi_u[:, j], s0, s1, np.radians(OSCILLATION_DEADBAND_DEG))))
@@ -371,7 +239,7 @@ def run_metrics(
     t_rec = float(np.median(np.diff(t))) if t.size > 1 else 0.0
     outside = [float(np.count_nonzero(~inside[:, j]) * t_rec / 60.0) for j in range(V)]
     fe_mean = [float(np.mean(fe[inside[:, j], j])) if inside[:, j].any() else float("nan") for j in range(1, V)]
-    t_len, t_spread, t_speed = _turns(X, Y, psi_u, rec[:, :, COL["u"]]) if nv > 1 else (
+    t_len, t_spread, t_speed = turn_shape(X, Y, psi_u, rec[:, :, COL["u"]]) if nv > 1 else (
         [float("nan")] * V, float("nan"), [float("nan")] * V)
     thr, rud = rec[:, :, COL["thrust"]], rec[:, :, COL["rudder"]]
     sat_T = (thr <= spec.thrust_min + 1e-9) | (thr >= spec.thrust_max - 1e-9)
@@ -405,51 +273,6 @@ def run_metrics(
         turn_speed_range=t_speed,
         acceptance_radius_m=None if acceptance_radius_m is None else float(acceptance_radius_m),
     )
-
-
-def _overshoot(rec: np.ndarray, t: np.ndarray, corner_t: np.ndarray, path: MissionPath, V: int):
-    """Heading overshoot of the first 180 deg turn (% of 180 deg and of 90 deg), t1, t2, t3, and
-    the reversals of its heading progress (:func:`reversals`)."""
-    over = [float("nan")] * V
-    over90 = [float("nan")] * V
-    rev = [float("nan")] * V
-    t12 = [float("nan")] * 3
-    if corner_t.size < 2:
-        return over, over90, t12, rev
-    PSI = COL["psi"]
-    t1, t3 = corner_t[0], corner_t[1]
-    t_end = corner_t[2] if corner_t.size > 2 else t[-1]
-    t_start = t1 - (t3 - t1)
-    w = (t >= t_start) & (t <= t_end)
-    prog = []
-    for j in range(V):
-        psi = np.unwrap(rec[w, j, PSI])
-        d = psi - psi[0]
-        sgn = np.sign(d[-1]) if d[-1] != 0 else 1.0
-        prog.append(sgn * d)
-        over[j] = float(max(np.max(sgn * d) - np.pi, 0.0) / np.pi * 100.0)
-        rev[j] = float(reversals(sgn * d, np.radians(OSCILLATION_DEADBAND_DEG)))
-    for j in range(V):
-        # first 90 deg step: local maxima of the progress between its 45 and 135 deg
-        # crossings (a monotone approach to 90 deg followed by the second step has none)
-        pj = prog[j]
-        k45, k135 = np.nonzero(pj > 0.25 * np.pi)[0], np.nonzero(pj > 0.75 * np.pi)[0]
-        o1 = 0.0
-        if k45.size:
-            seg = pj[k45[0]:(k135[0] if k135.size else pj.size)]
-            dd = np.diff(seg)
-            peaks = np.nonzero((dd[:-1] > 0) & (dd[1:] <= 0))[0] + 1
-            if peaks.size:
-                o1 = float(np.max(seg[peaks])) - 0.5 * np.pi
-        o2 = np.max(pj) - np.pi
-        over90[j] = float("nan") if path.arcs else float(max(o1, o2, 0.0) / (0.5 * np.pi) * 100.0)
-    # t2: leader heading first within 5 deg of the transit direction
-    tr_dir = np.arctan2(*(path.waypoints[path.corners[1]] - path.waypoints[path.corners[0]])[::-1])
-    w2 = (t >= t1) & (t <= t3)
-    e = np.abs((rec[w2, 0, PSI] - tr_dir + np.pi) % (2 * np.pi) - np.pi)
-    k = np.nonzero(e < np.radians(5.0))[0]
-    t2 = float(t[w2][k[0]]) if k.size else float("nan")
-    return over, over90, [float(t1), t2, float(t3)], rev
 
 
 def batch_metrics(out: Outputs, t: np.ndarray, path: MissionPath, lat_off: np.ndarray,
