@@ -8,7 +8,7 @@ interpreter; for ``report``, ``TMP`` first gets the committed report's ``campaig
 intervals, sweeps and the fidelity section), (warm: one untimed run first fills the caches), ``--repeat`` times (median). It prints
 for each command the wall time, the CPU time of the whole process tree
 (``getrusage(RUSAGE_CHILDREN)``: figure workers included), the 1-minute load average over its
-runs and the ratio of each time to the goal (``time / goal``: <= 1 meets it), then one summary
+runs and the ratio of the goal to each time (``goal / time``: >= 1 meets it), then one summary
 table of the three; the load and the CPU steal are printed before and after. On a shared or
 stolen machine only the CPU column means something; the goal is a wall time on a quiet machine. ``--baseline DIR`` runs the same commands of another source tree (e.g. a
 ``git archive`` of main with its compiled kernel copied in) alternately with this one.
@@ -86,12 +86,14 @@ def main() -> int:
             cpu = statistics.median(r[1] for r in rs)
             load = f"{min(loads):.1f}-{max(loads):.1f}"
             rows.append((command, label, wall, cpu, load))
-            print(f"warm `lqgltr {command}` ({label}): {wall:.2f} s wall = {wall / goal:.2f}x the goal, {cpu:.2f} s CPU "
-                  f"(process tree) = {cpu / goal:.2f}x, load {load}, median of {repeat}; goal (issue 23) {goal:.1f} s")
-    print(f"{'command':<10} {'tree':<10} {'goal [s]':>8} {'wall [s]':>8} {'/ goal':>6} {'CPU [s]':>8} {'/ goal':>6}  load")
+            print(f"warm `lqgltr {command}` ({label}): {wall:.2f} s wall, {cpu:.2f} s CPU (process tree), load {load}, "
+                  f"median of {repeat}; goal (issue 23) {goal:.1f} s: ratio goal / wall {goal / wall:.2f}, "
+                  f"goal / CPU {goal / cpu:.2f} (>= 1 meets it)")
+    print(f"{'command':<10} {'tree':<10} {'goal [s]':>8} {'wall [s]':>8} {'goal/wall':>9} {'CPU [s]':>8} "
+          f"{'goal/CPU':>8}  load")
     for command, label, wall, cpu, load in rows:
         goal = GOALS[command]
-        print(f"{command:<10} {label:<10} {goal:8.1f} {wall:8.2f} {wall / goal:6.2f} {cpu:8.2f} {cpu / goal:6.2f}  {load}")
+        print(f"{command:<10} {label:<10} {goal:8.1f} {wall:8.2f} {goal / wall:9.2f} {cpu:8.2f} {goal / cpu:8.2f}  {load}")
     print(f"  after: {_fair.machine_line()}")
     return 0
 

@@ -8,7 +8,7 @@ same command again with that cache filled. Both run the real console command in 
 (imports, design, the 12 Table 1 missions on both plants, writing the results) and report wall
 and CPU time (user + system of the child). Goal (issue 23): the first ``simulate`` after install
 <= 3 s (the cold run; wall on a quiet 2-core machine, so the CPU time and the load average are
-printed beside it, and the ratio time / goal of both: <= 1 meets it); issue 14's were cold <= 15 s
+printed beside it, and the ratio goal / time of both: >= 1 meets it); issue 14's were cold <= 15 s
 wall, warm <= 3 s. The compile share is cold CPU minus warm CPU; the numba kernel's own compile is shown
 by ``--profile-compile`` (numba's compile events, per compiled function).
 
@@ -119,8 +119,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  numba kernel (LQGLTR_KERNEL=numba): cold {nc[0]:6.1f} s wall, {nc[1]:6.1f} s CPU ({nfiles} cache files); "
               f"warm {nw[0]:6.1f} s wall, {nw[1]:6.1f} s CPU")
         print(f"  cold ratio compiled / numba kernel: {cold[0] / nc[0]:.2f} wall, {cold[1] / nc[1]:.2f} CPU")
-    print(f"goal (issue 23): the first simulate after install <= {GOAL_FIRST_S:g} s: cold {cold[0]:.2f} s wall = "
-          f"{cold[0] / GOAL_FIRST_S:.2f}x the goal, {cold[1]:.2f} s CPU = {cold[1] / GOAL_FIRST_S:.2f}x; "
+    print(f"goal (issue 23): the first simulate after install <= {GOAL_FIRST_S:g} s: cold {cold[0]:.2f} s wall "
+          f"(ratio goal / wall {GOAL_FIRST_S / cold[0]:.2f}), {cold[1]:.2f} s CPU (goal / CPU "
+          f"{GOAL_FIRST_S / cold[1]:.2f}); "
           f"{'met' if cold[0] <= GOAL_FIRST_S else 'NOT met'} on the wall, which counts only on a quiet machine "
           f"(load average {load0:.1f} -> {load1:.1f})")
     print("  issue 14's goals: cold <= 15 s wall, warm <= 3 s wall")
