@@ -75,3 +75,20 @@ def test_json_of_the_typed_metrics_is_the_json_of_the_dict():
     assert set(json.loads(dumps_json(m))) == set(m.to_dict())
     with pytest.raises(KeyError):
         m["no_such_metric"]
+
+
+def test_the_command_at_the_limit_counts_not_the_applied_rudder():
+    """Synthetic records: the applied rudder never reaches the limit; the command is at it on a
+    quarter of the leader's records and half of the follower's."""
+    rec, rec_run, t, path, lat, spec, cov, det = _tracks(a=0.3, b=0.3)
+    lim = spec.rudder_limit
+    n = rec.shape[0]
+    rec[:, :, COL["rudder"]] = 0.9 * lim  # behind a servo: short of the limit
+    rec[:, :, COL["rudder_cmd"]] = 0.5 * lim
+    rec[: n // 4, 0, COL["rudder_cmd"]] = lim
+    rec[: n // 2, 1, COL["rudder_cmd"]] = -lim
+    m = run_metrics(rec, rec_run, t, path, lat, spec, 600.0, 12.5, cov, det)
+    assert m.rudder_saturated_pct == pytest.approx([25.0, 50.0], abs=1e-12)
+    rec[:, :, COL["rudder_cmd"]] = 0.5 * lim  # the applied rudder at the limit alone counts nothing
+    rec[:, :, COL["rudder"]] = lim
+    assert run_metrics(rec, rec_run, t, path, lat, spec, 600.0, 12.5, cov, det).rudder_saturated_pct == [0.0, 0.0]

@@ -27,7 +27,7 @@ enum {
     I_CROSS_ONLY, I_SPATIAL, I_CU_NX, I_CU_NY, I_USE_EKF, I_V, I_NK, I_NWP, I_M, I_NX, I_NY,
     I_NREC, I_NCOL, I_NCOL_RUN, I_R0, I_R1,
     I_C_X, I_C_Y, I_C_PSI, I_C_U, I_C_R, I_C_THRUST, I_C_RUDDER, I_C_EX, I_C_EY, I_C_E_X,
-    I_C_PSI_D, I_C_REL_ERR, I_C_WP, I_C_CX, I_C_CY, I_FIX_EVERY, I_SERVO, I_RATE_LIM,
+    I_C_PSI_D, I_C_REL_ERR, I_C_RUDDER_CMD, I_C_WP, I_C_CX, I_C_CY, I_FIX_EVERY, I_SERVO, I_RATE_LIM,
     I_COUNT
 };
 
@@ -304,7 +304,8 @@ static void field_at(const double *nodes, const double *fp, int64_t gnx, int64_t
 
 /* ---- compensator ---------------------------------------------------------------------- */
 /* One period of a compensator of order nk (kernel.simulate, same sums in the same order):
- * u_c = -(C x + D y), u_a = u_c saturated, x <- A x + B y + M (u_a - u_c). */
+ * u_c = -(C x + D y), u_a = u_c saturated, x <- A x + B y + M (u_a - u_c); *dcmd the saturated
+ * rudder command (the fin actuator's input). */
 /* Fin actuator (kernel.simulate): the saturated command dc, the rudder applied over the last
  * period dprev; servo: first-order, exact over the period with dc held (a = exp(-T/tau));
  * rate limit: at most rs per period. */
@@ -324,7 +325,7 @@ static inline double fin_apply(const Fin *fin, double dc, double dprev)
 static inline void compensate_n(const double *A, const double *B, const double *Mm, const double *C,
                                 const double *D, double *x, const double *y, int64_t nk,
                                 double tlo, double thi, double dmax, const Fin *fin, double *ua,
-                                double *xn)
+                                double *xn, double *dcmd)
 {
     double uc[2];
     for (int a = 0; a < 2; a++) {
@@ -335,6 +336,7 @@ static inline void compensate_n(const double *A, const double *B, const double *
     }
     ua[0] = pymin(pymax(uc[0], tlo), thi);
     double dc = pymin(pymax(uc[1], -dmax), dmax);
+    *dcmd = dc;
     /* ua[1] still holds the rudder applied over the last period */
     ua[1] = (fin->servo || fin->rate_lim) ? fin_apply(fin, dc, ua[1]) : dc;
     for (int64_t a = 0; a < nk; a++) {
@@ -350,13 +352,13 @@ static inline void compensate_n(const double *A, const double *B, const double *
 /* The common orders with nk a compile-time constant (unrolled loops; the same operations). */
 static void compensate(const double *A, const double *B, const double *Mm, const double *C,
                        const double *D, double *x, const double *y, int64_t nk, double tlo,
-                       double thi, double dmax, const Fin *fin, double *ua, double *xn)
+                       double thi, double dmax, const Fin *fin, double *ua, double *xn, double *dcmd)
 {
     switch (nk) {
-    case 4: compensate_n(A, B, Mm, C, D, x, y, 4, tlo, thi, dmax, fin, ua, xn); break;
-    case 5: compensate_n(A, B, Mm, C, D, x, y, 5, tlo, thi, dmax, fin, ua, xn); break;
-    case 6: compensate_n(A, B, Mm, C, D, x, y, 6, tlo, thi, dmax, fin, ua, xn); break;
-    default: compensate_n(A, B, Mm, C, D, x, y, nk, tlo, thi, dmax, fin, ua, xn); break;
+    case 4: compensate_n(A, B, Mm, C, D, x, y, 4, tlo, thi, dmax, fin, ua, xn, dcmd); break;
+    case 5: compensate_n(A, B, Mm, C, D, x, y, 5, tlo, thi, dmax, fin, ua, xn, dcmd); break;
+    case 6: compensate_n(A, B, Mm, C, D, x, y, 6, tlo, thi, dmax, fin, ua, xn, dcmd); break;
+    default: compensate_n(A, B, Mm, C, D, x, y, nk, tlo, thi, dmax, fin, ua, xn, dcmd); break;
     }
 }
 
@@ -438,7 +440,7 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
     /* per-run work arrays: st | xk | ua | psid | ey | relerr | fe | zk | Pk | xn | nodes | cur | cv | hc | hs
      * | psim | wh | mc | ms | um | wu */
     size_t nd = (size_t)(7 * V + V * nk + 2 * V + 3 * V + 2 * V + 4 * V + 16 * V + nk + 2 * n_nodes + 2 + 2 * V
-                         + 2 * V + 6 * V);
+                         + 2 * V + 6 * V + V);
     double *work = malloc(nd * sizeof(double));
     uint8_t *ekf_init = malloc((size_t)V);
     if (!work || !ekf_init) {
@@ -451,12 +453,14 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
     double *xn = Pk + 16 * V, *nodes = xn + nk, *cur = nodes + 2 * n_nodes, *cv = cur + 2;
     double *hc = cv + 2 * V, *hs = hc + V;
     double *psim = hs + V, *wh = psim + V, *mc = wh + V, *ms = mc + V, *um = ms + V, *wu = um + V;
+    double *dcmd = wu + V; /* the saturated rudder command of each vehicle, recorded */
     double y[3];
 
     for (int64_t run = ip[I_R0]; run < ip[I_R1]; run++) {
         memcpy(st, ar.x0 + run * V * 7, (size_t)(V * 7) * sizeof(double));
         memset(xk, 0, (size_t)(V * nk) * sizeof(double));
         memset(ua, 0, (size_t)(V * 2) * sizeof(double));
+        memset(dcmd, 0, (size_t)V * sizeof(double));
         memset(psid, 0, (size_t)V * sizeof(double));
         memset(ey, 0, (size_t)V * sizeof(double));
         memset(fe, 0, (size_t)(V * 2) * sizeof(double));
@@ -628,7 +632,8 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
                 y[0] = um[j] - fp[F_U_OP];
                 y[1] = wrap(psim[j] - psid[j]);
                 y[2] = ey[j];
-                compensate(A, B, Mm, C, D, x, y, nk, tmin - t_op, tmax - t_op, dmax, &fin, ua + 2 * j, xn);
+                compensate(A, B, Mm, C, D, x, y, nk, tmin - t_op, tmax - t_op, dmax, &fin, ua + 2 * j, xn,
+                           dcmd + j);
             }
             /* record */
             if (step % rec_every == 0) {
@@ -650,6 +655,7 @@ int lqgltr_simulate(const int64_t *ip, const double *fp, void *const *arrays)
                         rj[ip[I_C_E_X]] = ey[j];
                         rj[ip[I_C_PSI_D]] = psid[j];
                         rj[ip[I_C_REL_ERR]] = relerr[j];
+                        rj[ip[I_C_RUDDER_CMD]] = dcmd[j];
                     }
                     double *rr = ar.rec_run + (run * n_rec + kr) * NCR;
                     rr[ip[I_C_WP]] = (double)wpi;

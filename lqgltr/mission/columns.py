@@ -14,7 +14,9 @@ __all__ = ["REC_COLUMNS", "REC_RUN_COLUMNS"]
 #: surge u [m/s], yaw rate r [rad/s], applied thrust [N] and rudder [rad], formation error
 #: eX, eY [m] (desired minus actual, field axes; leader: 0), forward error e_x of (3.2)
 #: (leader: its speed integral e_x0 of (3.6)), desired heading psi_d [rad], error of the
-#: relative-position estimate rel_err [m].
-REC_COLUMNS: tuple[str, ...] = ("X", "Y", "psi", "u", "r", "thrust", "rudder", "eX", "eY", "e_x", "psi_d", "rel_err")
+#: relative-position estimate rel_err [m], and the saturated rudder command rudder_cmd [rad] (the
+#: input of the fin servo / rate limit; the same as rudder without them).
+REC_COLUMNS: tuple[str, ...] = ("X", "Y", "psi", "u", "r", "thrust", "rudder", "eX", "eY", "e_x", "psi_d", "rel_err",
+                                "rudder_cmd")
 #: Recorded per-run variables: the leader's waypoint index and the current at the leader [m/s].
 REC_RUN_COLUMNS: tuple[str, ...] = ("wp_index", "current_X", "current_Y")

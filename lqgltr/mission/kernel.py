@@ -31,7 +31,7 @@ _dk = njit(inline="always")(derivatives_kernel)
 # recorded columns (compile-time constants, from the one list in lqgltr.mission.layout)
 _X, _Y, _PSI, _U, _R = COL["X"], COL["Y"], COL["psi"], COL["u"], COL["r"]
 _THRUST, _RUDDER, _EX, _EY = COL["thrust"], COL["rudder"], COL["eX"], COL["eY"]
-_E_X, _PSI_D, _REL_ERR = COL["e_x"], COL["psi_d"], COL["rel_err"]
+_E_X, _PSI_D, _REL_ERR, _RUDDER_CMD = COL["e_x"], COL["psi_d"], COL["rel_err"], COL["rudder_cmd"]
 _WP, _CX, _CY = RUN_COL["wp_index"], RUN_COL["current_X"], RUN_COL["current_Y"]
 
 
@@ -274,6 +274,7 @@ def simulate(tm, pl, ck, fm, cu, nv, se, ri, out, r0, r1):
         st = ri.x0[run].copy()
         xk = np.zeros((V, nk))
         ua = np.zeros((V, 2))
+        dcmd = np.zeros(V)  # the saturated rudder command (the fin actuator's input), recorded
         psid = np.zeros(V)
         ey = np.zeros(V)
         fe = np.zeros((V, 2))
@@ -426,6 +427,7 @@ def simulate(tm, pl, ck, fm, cu, nv, se, ri, out, r0, r1):
                     uc[a] = -acc
                 ua[j, 0] = min(max(uc[0], tmin - t_op), tmax - t_op)
                 dc = min(max(uc[1], -dmax), dmax)
+                dcmd[j] = dc
                 if pl.servo or pl.rate_lim:
                     # ua[j, 1] still holds the rudder applied over the last period
                     dprev = ua[j, 1]
@@ -464,6 +466,7 @@ def simulate(tm, pl, ck, fm, cu, nv, se, ri, out, r0, r1):
                         rec[run, kr, j, _E_X] = ey[j]
                         rec[run, kr, j, _PSI_D] = psid[j]
                         rec[run, kr, j, _REL_ERR] = relerr[j]
+                        rec[run, kr, j, _RUDDER_CMD] = dcmd[j]
                     rec_run[run, kr, _WP] = wpi
                     rec_run[run, kr, _CX] = cv[0, 0]
                     rec_run[run, kr, _CY] = cv[0, 1]

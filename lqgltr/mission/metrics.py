@@ -16,7 +16,12 @@ options of MissionSpec that change a definition are named there). In short:
 * ``overshoot_pct`` — per ``MissionSpec.overshoot_step_deg``: heading beyond 180 deg during
   the first 180 deg turn, % of 180 deg (Fig. 6), or the 90 deg one; ``overshoot_90_pct`` — the
   larger overshoot of its two 90 deg steps, % of 90 deg (NaN for the semicircles of ``multi``).
-* ``thrust_saturated_pct`` / ``rudder_saturated_pct`` — share of samples at an actuator limit.
+* ``thrust_saturated_pct`` / ``rudder_saturated_pct`` — share of samples at an actuator limit:
+  the thrust, and the saturated rudder *command* (``rudder_cmd``, the input of the fin servo and
+  rate limit of ``MissionSpec.rudder_time_constant`` / ``rudder_rate_limit_deg``; without them
+  it is the applied rudder). The applied rudder behind a first-order servo only approaches the
+  limit (within 1e-12 rad after ~27 periods at ``tau = T``), so counting it read ~0 % while the
+  command sat at the limit.
 * ``min_separation``, ``coverage_pct``, ``detected``, ``missed``.
 * ``turn_reversals`` — per vehicle, in the window of ``overshoot_pct`` (the first 180 deg turn,
   Fig. 6): reversals of the heading by more than ``OSCILLATION_DEADBAND_DEG`` (:func:`reversals`;
@@ -241,9 +246,11 @@ def run_metrics(
     fe_mean = [float(np.mean(fe[inside[:, j], j])) if inside[:, j].any() else float("nan") for j in range(1, V)]
     t_len, t_spread, t_speed = turn_shape(X, Y, psi_u, rec[:, :, COL["u"]]) if nv > 1 else (
         [float("nan")] * V, float("nan"), [float("nan")] * V)
-    thr, rud = rec[:, :, COL["thrust"]], rec[:, :, COL["rudder"]]
+    # the saturation acts on the commands (before the fin servo / rate limit, which only
+    # approach the limit): the thrust has no actuator model, the rudder command is recorded
+    thr, rud_cmd = rec[:, :, COL["thrust"]], rec[:, :, COL["rudder_cmd"]]
     sat_T = (thr <= spec.thrust_min + 1e-9) | (thr >= spec.thrust_max - 1e-9)
-    sat_d = np.abs(rud) >= spec.rudder_limit - 1e-12
+    sat_d = np.abs(rud_cmd) >= spec.rudder_limit - 1e-12
     n_mines = det_v.shape[0]
     detected = int(np.sum(det_v >= 0))
     conv_flat = [c for j in range(1, V) for c in conv[j]]

@@ -39,7 +39,7 @@ def _paper_summary() -> dict:
 class MissionResult:
     """One mission: ``metrics`` (dict, see :mod:`lqgltr.mission.metrics`) and ``trajectories``
     (dict of arrays: ``t`` (n,), per-vehicle ``X, Y, psi, u, r, thrust, rudder, eX, eY, e_x,
-    psi_d, rel_err`` (n, V), ``wp_index``, ``current`` (n, 2), ``waypoints``, ``mines``,
+    psi_d, rel_err, rudder_cmd`` (n, V), ``wp_index``, ``current`` (n, 2), ``waypoints``, ``mines``,
     ``detected_by``, ``coverage``, ``field``, ``lane_x``)."""
 
     scenario: str
