@@ -15,9 +15,10 @@ What it does, in a temporary directory:
 4. ``git status --porcelain`` in the clone: the committed report must come out byte for byte
    (exit status 1 when it does not, with the changed files listed);
 5. the first ``lqgltr simulate studies/remus_platoon.yaml`` in a second new venv right after its
-   install (the issue-14 "first run after install" goal, compile included), then a second one.
+   install ("the first simulate after install", compile included), then a second one.
 
-Goals (issue 14): install + report <= 60 s on 2 cores; first simulate <= 15 s, warm <= 3 s.
+Goals: install + report <= 60 s on 2 cores (issue 14); the first simulate after install <= 3 s
+(issue 23; issue 14 asked <= 15 s), warm <= 3 s (issue 14).
 The baseline is the goal itself (there is no other way to install lqgltr); the load average is
 printed with each number, because downloads and a busy machine both show up in the wall time.
 
@@ -42,7 +43,8 @@ from _repo import ROOT
 STUDY = "studies/remus_platoon.yaml"
 REPORT_OUT = "reports/remus_platoon"
 GOAL_README_S = 60.0
-GOAL_FIRST_S = 15.0
+#: Issue 23: the first ``lqgltr simulate`` after install [s] (issue 14 asked 15 s).
+GOAL_FIRST_S = 3.0
 GOAL_WARM_S = 3.0
 
 
@@ -127,8 +129,9 @@ def main(argv: list[str] | None = None) -> int:
             t_first = _timed(sim, cwd=clone2, env=env2)
             load_f = _load()
             t_warm = _timed(sim, cwd=clone2, env=env2)
-            print(f"goal (issue 14) first lqgltr simulate after install: {t_first:.1f} s wall "
-                  f"(goal <= {GOAL_FIRST_S:.0f} s, load {load_f}); warm {t_warm:.1f} s (goal <= {GOAL_WARM_S:.0f} s)")
+            print(f"goal (issue 23) first lqgltr simulate after install: {t_first:.1f} s wall "
+                  f"(goal <= {GOAL_FIRST_S:.0f} s: ratio goal / wall {GOAL_FIRST_S / t_first:.2f}, load {load_f}); "
+                  f"warm {t_warm:.1f} s (issue 14's goal <= {GOAL_WARM_S:.0f} s)")
             out.update(first_simulate_s=t_first, warm_simulate_s=t_warm)
         if args.json is not None:
             args.json.write_text(json.dumps(out, indent=1, sort_keys=True) + "\n")

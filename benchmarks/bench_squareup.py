@@ -120,9 +120,15 @@ def placement_row(n: int, seed: int) -> None:
     null = sla.null_space(C)
     B[:, 1] = null @ np.random.default_rng(seed).standard_normal(null.shape[1])  # C b2 = 0
     F = lqr(A, B, np.eye(n), np.eye(2)).K
-    res, c, w = timed(partial(ltr, (A, B, C), F, 1.0, np.eye(3), np.logspace(0, 8, 5)))
+    c0, w0 = time.process_time(), time.perf_counter()
+    try:
+        res = ltr((A, B, C), F, 1.0, np.eye(3), np.logspace(0, 8, 5))
+        outcome = f"recovery error {res.recovery_error[0]:.3g} -> {res.recovery_error[-1]:.3g}"
+    except ValueError as exc:  # placing ~n zeros through one polynomial is ill-conditioned
+        outcome = f"refused ({len(str(exc))} characters): {exc}"
+    c, w = time.process_time() - c0, time.perf_counter() - w0
     print(f"  zero-placement path (rank(CB) = 1 < m, no Riccati injection), n = {n}: ltr CPU {c:.2f} s, "
-          f"wall {w:.2f} s; recovery error {res.recovery_error[0]:.3g} -> {res.recovery_error[-1]:.3g}")
+          f"wall {w:.2f} s; {outcome}")
 
 
 def main(args: argparse.Namespace) -> int:
