@@ -52,6 +52,19 @@ def test_repo_module_finds_this_checkout_from_anywhere(tmp_path):
     assert Path(res.stdout.strip()) == ROOT / "lqgltr"
 
 
+def test_an_explicit_pythonpath_tree_stays_first(tmp_path):
+    """A child started with ``PYTHONPATH=DIR`` (``bench_campaign.py --baseline DIR``,
+    ``bench_robust.py --against DIR``) measures the lqgltr of DIR, not this checkout."""
+    other = tmp_path / "other"
+    (other / "lqgltr").mkdir(parents=True)
+    (other / "lqgltr" / "__init__.py").write_text("", encoding="utf-8")
+    env = {**_clean_env(), "PYTHONPATH": str(other)}
+    res = subprocess.run([sys.executable, str(BENCH / "_repo.py")], cwd=tmp_path, env=env, capture_output=True,
+                         text=True, timeout=60, check=False)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert Path(res.stdout.strip()) == other / "lqgltr"
+
+
 def _imports(tree: ast.Module) -> list[tuple[int, str]]:
     """``(line, top-level module)`` of every import statement in the module, in file order."""
     found = []
