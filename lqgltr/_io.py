@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import functools
 import io
 import json
 import math
@@ -43,6 +44,7 @@ __all__ = [
     "canonical_svg_ids",
     "clean_stale",
     "dumps_json",
+    "figure_bytes",
     "read_json_object",
     "round_figure_data",
     "save_figure",
@@ -319,6 +321,29 @@ def _axis_rounder(ax: Any, which: str) -> Callable[[np.ndarray], np.ndarray] | N
     return rnd
 
 
+def _as_float(v: np.ndarray) -> np.ndarray:
+    return np.asarray(v, dtype=float)
+
+
+def _round_points(xy: np.ndarray, t: Any, *, fx: Callable[[np.ndarray], np.ndarray],
+                  fy: Callable[[np.ndarray], np.ndarray], data: Any, xaxis: Any, yaxis: Any) -> np.ndarray | None:
+    """A copy of the points ``xy`` (shape ``(k, 2)``) drawn with transform ``t``, rounded by the
+    axis rounders ``fx``, ``fy`` where ``t`` is the axes' data transform (both coordinates) or its
+    x- or y-axis blend (that coordinate); None for points in other coordinates."""
+    xy = np.array(xy, dtype=float, copy=True)
+    if xy.ndim != 2 or xy.shape[1] != 2:
+        return None
+    if t is data or t == data:
+        xy[:, 0], xy[:, 1] = fx(xy[:, 0]), fy(xy[:, 1])
+    elif t is xaxis:
+        xy[:, 0] = fx(xy[:, 0])
+    elif t is yaxis:
+        xy[:, 1] = fy(xy[:, 1])
+    else:
+        return None
+    return xy
+
+
 def round_figure_data(fig: Any) -> Any:
     """Round, in place, the data of every axes of ``fig`` to what is drawn; return ``fig``.
 
@@ -333,8 +358,7 @@ def round_figure_data(fig: Any) -> Any:
         rx, ry = _axis_rounder(ax, "x"), _axis_rounder(ax, "y")
         if rx is None and ry is None:
             continue
-        ident = lambda v: np.asarray(v, dtype=float)  # noqa: E731
-        fx, fy = rx or ident, ry or ident
+        fx, fy = rx or _as_float, ry or _as_float
         if ax.get_aspect() != "auto" and ax.get_adjustable() == "datalim":
             # a fixed data aspect met by moving the limits: take the limits it asks for now, and
             # let the box meet it from here on, so that the rounded limits below are the drawn ones
@@ -343,21 +367,8 @@ def round_figure_data(fig: Any) -> Any:
             ax.set_adjustable("box")
         for setter, getter, f in ((ax.set_xlim, ax.get_xlim, fx), (ax.set_ylim, ax.get_ylim, fy)):
             setter(*(float(v) for v in f(np.array(getter()))))
-        data, xaxis, yaxis = ax.transData, ax.get_xaxis_transform(), ax.get_yaxis_transform()
-
-        def pts(xy: np.ndarray, t: Any) -> np.ndarray | None:
-            xy = np.array(xy, dtype=float, copy=True)
-            if xy.ndim != 2 or xy.shape[1] != 2:
-                return None
-            if t is data or t == data:
-                xy[:, 0], xy[:, 1] = fx(xy[:, 0]), fy(xy[:, 1])
-            elif t is xaxis:
-                xy[:, 0] = fx(xy[:, 0])
-            elif t is yaxis:
-                xy[:, 1] = fy(xy[:, 1])
-            else:
-                return None
-            return xy
+        pts = functools.partial(_round_points, fx=fx, fy=fy, data=ax.transData,
+                                xaxis=ax.get_xaxis_transform(), yaxis=ax.get_yaxis_transform())
 
         for line in ax.lines:
             try:  # the unit-converted data (dates, categories become floats)
@@ -398,42 +409,85 @@ def round_figure_data(fig: Any) -> Any:
             if xy is not None:
                 text.set_position((float(xy[0, 0]), float(xy[0, 1])))
             if hasattr(text, "xy") and getattr(text, "xycoords", None) == "data":
-                xy = pts(np.array([text.xy]), data)
+                xy = pts(np.array([text.xy]), ax.transData)
                 if xy is not None:
                     text.xy = (float(xy[0, 0]), float(xy[0, 1]))
     return fig
 
 
-def save_figure(fig: Any, stem: str | os.PathLike[str], formats: tuple[str, ...] = ("png", "svg"), *, dpi: int = 150) -> list[str]:
-    """Save a matplotlib figure as ``stem.<fmt>`` for each format, byte-reproducibly.
+#: Metadata of each format :func:`figure_bytes` writes: no creation date, no software version.
+_FIGURE_METADATA: dict[str, dict[str, Any]] = {
+    "png": {"Software": None},
+    "svg": {"Date": None, "Creator": None},
+    "pdf": {"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None},
+}
+
+
+def figure_bytes(fig: Any, formats: tuple[str, ...] = ("png", "svg"), *, dpi: int = 150) -> dict[str, bytes]:
+    """The bytes of a matplotlib figure in each of ``formats``, byte-reproducibly.
 
     The creation date and software version are left out of the metadata, the figure's data is
     rounded to what is drawn (:func:`round_figure_data`, in place) and the SVG's hash-derived
     ids are numbered in order (:func:`canonical_svg_ids`), so an unchanged figure gives identical
-    files, whatever the last bits of its data.
+    bytes, whatever the last bits of its data.
+
+    The figure's layout engine (constrained layout) runs once: the first format is drawn as it
+    would be alone (the SVG if asked for, so its bytes are those of an SVG saved by itself), and
+    the others keep the positions that draw found (the layout is in figure fractions and points,
+    independent of the dpi), which saves a third of each further format's drawing time; the
+    engine is put back afterwards.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    formats : tuple of {"png", "svg", "pdf"}
+    dpi : int
+        Resolution of the raster formats [dots per inch].
+
+    Returns
+    -------
+    dict
+        Format -> bytes, in the order of ``formats``.
+    """
+    import matplotlib
+
+    for fmt in formats:
+        if fmt not in _FIGURE_METADATA:
+            raise InputError("formats", f"unsupported figure format {fmt!r}")
+    round_figure_data(fig)
+    order = sorted(dict.fromkeys(formats), key=lambda f: f != "svg")  # the SVG first: laid out alone
+    engine = fig.get_layout_engine()
+    out: dict[str, bytes] = {}
+    try:
+        for k, fmt in enumerate(order):
+            if k == 1 and engine is not None:
+                fig.set_layout_engine("none")  # keep the positions the first draw solved
+            buf = io.BytesIO()
+            with matplotlib.rc_context(_SVG_RC):
+                fig.savefig(buf, format=fmt, dpi=dpi, metadata=_FIGURE_METADATA[fmt])
+            data = buf.getvalue()
+            if fmt == "svg":
+                data = canonical_svg_ids(data.decode("utf-8")).encode("utf-8")
+            out[fmt] = data
+    finally:
+        if engine is not None and fig.get_layout_engine() is not engine:
+            fig.set_layout_engine(engine)
+    return {fmt: out[fmt] for fmt in formats}
+
+
+def save_figure(fig: Any, stem: str | os.PathLike[str], formats: tuple[str, ...] = ("png", "svg"), *, dpi: int = 150) -> list[str]:
+    """Save a matplotlib figure as ``stem.<fmt>`` for each format, byte-reproducibly
+    (:func:`figure_bytes`: rounded data, no date, the layout solved once), atomically.
 
     Returns
     -------
     list of str
         The file names written.
     """
-    import matplotlib
-
     stem = Path(stem)
     names = []
-    round_figure_data(fig)
-    for fmt in formats:
-        if fmt not in ("png", "svg", "pdf"):
-            raise InputError("formats", f"unsupported figure format {fmt!r}")
-        meta: dict[str, Any] = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None},
-                                "pdf": {"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None}}[fmt]
+    for fmt, data in figure_bytes(fig, formats, dpi=dpi).items():
         path = stem.with_name(f"{stem.name}.{fmt}")
-        buf = io.BytesIO()
-        with matplotlib.rc_context(_SVG_RC):
-            fig.savefig(buf, format=fmt, dpi=dpi, metadata=meta)
-        data = buf.getvalue()
-        if fmt == "svg":
-            data = canonical_svg_ids(data.decode("utf-8")).encode("utf-8")
         atomic_write_bytes(path, data)
         names.append(path.name)
     return names

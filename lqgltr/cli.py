@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 import math
 import signal
 import sys
@@ -36,8 +37,9 @@ from lqgltr._io import (
     CANONICAL_DIGITS,
     atomic_create_text,
     atomic_output_dir,
+    atomic_write_bytes,
+    figure_bytes,
     read_json_object,
-    save_figure,
     silence_stdout,
     write_json,
     write_npz,
@@ -291,58 +293,55 @@ def _robustness_summary(rob: Sequence[Any]) -> str:
     return text_table(rows, left=2)
 
 
-#: What a forked figure worker of :func:`write_design` draws: (design, out, [(plant index, kind)]).
-_DESIGN_FIGURES: tuple[Any, Path, list[tuple[int, str]]] | None = None
+#: The recovery plots of ``lqgltr design``, per plant: the file-name prefix of each.
+DESIGN_FIGURES = ("recovery", "rho_family")
 
 
-def _draw_design_figure(job: int) -> list[str]:
-    """Draw and save figure ``job`` of :data:`_DESIGN_FIGURES` (in a forked worker or in-process)."""
-    assert _DESIGN_FIGURES is not None
-    design, out, jobs = _DESIGN_FIGURES
-    index, kind = jobs[job]
-    pd = design.plants[index]
+def _design_figure(pd: Any, kind: str) -> dict[str, bytes]:
+    """File name -> bytes of the plot ``kind`` (:data:`DESIGN_FIGURES`) of one plant's design
+    ``pd``, PNG and SVG (:func:`lqgltr._io.figure_bytes`)."""
     if kind == "recovery":
         res, i = pd.ltr, pd.choice.index
         fig = plots.sigma_plot(res.target_loop, res.loops[i], res.omega, rho=float(res.rho[i]),
                                title=f"{pd.name}: target loop vs LQG/LTR at ρ = {pd.choice.rho:.3g}")
     else:
         fig = plots.rho_family_plot(pd.ltr, title=f"{pd.name}: recovery over the ρ sweep")
-    return save_figure(fig, out / f"{kind}_{pd.name}")
+    return {f"{kind}_{pd.name}.{fmt}": data for fmt, data in figure_bytes(fig).items()}
 
 
-def write_design(design: Any, out: Path, robustness: Sequence[Any] = ()) -> list[str]:
-    """Write ``design.json`` (with the ``robustness`` of the plants that have an uncertainty box)
-    and the recovery plots of ``design`` into the directory ``out``.
+def design_figures(design: Any, *, beside: bool = False) -> Any:
+    """Start drawing the recovery plots of ``design`` (:data:`DESIGN_FIGURES` of every plant).
 
-    The plots (``recovery_<plant>`` and ``rho_family_<plant>``, PNG + SVG) are independent, so
-    they are drawn in forked worker processes, as many as the report's figure step would use
-    (:func:`lqgltr.report.figure_step.figure_workers`: one per usable core, or
-    ``LQGLTR_FIGURE_WORKERS``); the bytes do not depend on the number of workers.
+    They are independent, so they are drawn in forked worker processes
+    (:class:`lqgltr.report.figure_step.DrawPool`: one per usable core, or
+    ``LQGLTR_FIGURE_WORKERS``; ``beside``: one fewer, for the work this process does meanwhile);
+    the bytes do not depend on the number of workers. Returns the pool, whose ``results()`` are
+    one mapping file name -> bytes per plot; use it as a context manager.
     """
-    global _DESIGN_FIGURES
-    import concurrent.futures
-    import multiprocessing
+    plots.sigma_plot  # noqa: B018 -- load matplotlib before forking, not once per worker
+    jobs = [functools.partial(_design_figure, pd, kind) for pd in design.plants for kind in DESIGN_FIGURES]
+    return figure_step.DrawPool(jobs, beside=beside)
 
+
+def write_design(design: Any, out: Path, robustness: Sequence[Any] = (), *, figures: Any = None) -> list[str]:
+    """Write ``design.json`` (with the ``robustness`` of the plants that have an uncertainty box)
+    and the recovery plots of ``design`` into the directory ``out``; return the file names.
+
+    The plots (``recovery_<plant>`` and ``rho_family_<plant>``, PNG + SVG) are those of
+    ``figures``, a pool :func:`design_figures` started (then this call only collects them), or
+    drawn here.
+    """
     names = ["design.json"]
     data = design.to_json_dict()
     if robustness:
         data["robustness"] = [r.to_dict() for r in robustness]
     write_json(out / "design.json", data, digits=DESIGN_JSON_DIGITS, clean=DESIGN_JSON_CLEAN)
-    jobs = [(i, kind) for i in range(len(design.plants)) for kind in ("recovery", "rho_family")]
-    workers = figure_step.figure_workers(len(jobs))
-    plots.sigma_plot  # noqa: B018 -- load matplotlib before forking, not once per worker
-    _DESIGN_FIGURES = (design, out, jobs)
-    try:
-        if workers > 1 and "fork" in multiprocessing.get_all_start_methods():
-            ctx = multiprocessing.get_context("fork")
-            with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-                drawn = list(pool.map(_draw_design_figure, range(len(jobs))))
-        else:
-            drawn = [_draw_design_figure(j) for j in range(len(jobs))]
-    finally:
-        _DESIGN_FIGURES = None
+    with figures if figures is not None else design_figures(design) as pool:
+        drawn = pool.results()
     for files in drawn:
-        names += files
+        for name, content in files.items():
+            atomic_write_bytes(out / name, content)
+            names.append(name)
     return names
 
 
@@ -350,9 +349,11 @@ def write_design(design: Any, out: Path, robustness: Sequence[Any] = ()) -> list
 def cmd_design(args: argparse.Namespace) -> int:
     """``lqgltr design CONFIG``."""
     _, out, design = _load_and_design(args)
-    rob = robust_study.study_robustness(design, loops=("ltr",), disk=False)  # the report has the rest
-    with atomic_output_dir(out) as stage:
-        written = write_design(design, stage, rob)
+    # the plots are drawn in worker processes while this one computes the robust margin
+    with design_figures(design, beside=True) as figures:
+        rob = robust_study.study_robustness(design, loops=("ltr",), disk=False)  # the report has the rest
+        with atomic_output_dir(out) as stage:
+            written = write_design(design, stage, rob, figures=figures)
     print(_summary(design))
     print()
     print(_signals_summary(design))

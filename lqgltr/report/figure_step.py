@@ -11,18 +11,22 @@ work meanwhile: :func:`lqgltr.report.build.build_report` lays the PDF out while 
 drawn (:meth:`FigureStep.pending`, :class:`lqgltr.report.pdf.PendingImages`); the layout needs
 only each PNG's pixel size, which :meth:`FigureStep.png_sizes` gets from each figure function
 without drawing (:func:`lqgltr.report.figures.figure_size`). :func:`draw_figures` is the step run to completion.
+
+The pool itself, :class:`DrawPool`, runs any zero-argument drawing jobs so; ``lqgltr design``
+draws its plots with it while it computes the robust stability margin (:mod:`lqgltr.cli`).
 """
 
 from __future__ import annotations
 
 import concurrent.futures
+import functools
 import html
 import itertools
 import multiprocessing
 import os
 import re
-from collections.abc import Sequence
-from typing import Any, Self
+from collections.abc import Callable, Sequence
+from typing import Any, Generic, Self, TypeVar
 
 from lqgltr._cpus import usable_cpus
 from lqgltr._procs import die_with_parent
@@ -31,7 +35,8 @@ from lqgltr.report.context import ReportFigure
 from lqgltr.report.figures import figure_size, figure_to_png, figure_to_svg
 from lqgltr.report.pdf import PendingImages, figure_url
 
-__all__ = ["FIGURE_WORKERS_ENV", "FIGURE_WORKERS_MAX", "PDF_DPI", "FigureStep", "draw_figures", "figure_workers"]
+__all__ = ["FIGURE_WORKERS_ENV", "FIGURE_WORKERS_MAX", "PDF_DPI", "DrawPool", "FigureStep", "draw_figures",
+           "figure_workers"]
 
 #: Resolution of the PNG figures of the PDF [dots per inch] (the figures are 6.4 in wide).
 PDF_DPI = 200
@@ -43,16 +48,18 @@ FIGURE_WORKERS_MAX = 4
 FIGURE_WORKERS_ENV = "LQGLTR_FIGURE_WORKERS"
 
 
-#: The specs of the figure steps under way, by step number. Forked workers inherit them and draw
-#: a figure by its index (:func:`_draw_inherited`): a spec may hold systems (the design figures
-#: take the loops, :mod:`lqgltr.report.figures_design`), which python-control cannot pickle.
-_STEPS: dict[int, list[ReportFigure]] = {}
-_STEP_NUMBERS = itertools.count()
+#: The jobs of the draw pools under way, by pool number. Forked workers inherit them and run a job
+#: by its index (:func:`_run_inherited`): a job may hold systems (the design figures take the
+#: loops, :mod:`lqgltr.report.figures_design`), which python-control cannot pickle.
+_JOBS: dict[int, list[Callable[[], Any]]] = {}
+_POOL_NUMBERS = itertools.count()
+
+T = TypeVar("T")
 
 
-def _draw_inherited(step: int, k: int, png: bool) -> tuple[str, bytes | None]:
-    """In a forked worker: draw figure ``k`` of figure step ``step`` (:data:`_STEPS`)."""
-    return _draw_one(_STEPS[step][k], png)
+def _run_inherited(pool: int, k: int) -> Any:
+    """In a forked worker: run job ``k`` of draw pool ``pool`` (:data:`_JOBS`)."""
+    return _JOBS[pool][k]()
 
 
 def _draw_one(spec: ReportFigure, png: bool) -> tuple[str, bytes | None]:
@@ -98,6 +105,88 @@ def _inline_svg(svg: str) -> str:
     return re.sub(r'^<svg([^>]*?) width="[^"]*" height="[^"]*"', r"<svg\1", body, count=1)
 
 
+class DrawPool(Generic[T]):
+    """Zero-argument drawing jobs run in forked worker processes: started on construction,
+    collected by :meth:`results`.
+
+    Parameters
+    ----------
+    jobs : sequence of callables
+        Each returns a picklable result (the bytes of a figure); each must depend only on what it
+        holds, so that the results do not depend on the process that runs it.
+    workers : int, optional
+        Processes to run in (default: the environment variable :data:`FIGURE_WORKERS_ENV` if set,
+        else the usable cores, at most :data:`FIGURE_WORKERS_MAX`); with 1 (or one job)
+        everything runs in the calling process, by :meth:`results`. Worker processes are forked
+        (POSIX), so they start with this process's imports and the jobs (nothing of a job is
+        pickled); they start at once, in order.
+    beside : bool
+        The calling process keeps working meanwhile: by default one worker process fewer than
+        the cores, and a worker process even when that leaves one (with :data:`FIGURE_WORKERS_ENV`
+        = 1 everything still runs in the calling process).
+
+    Use as a context manager (or call :meth:`close`) so that the workers end on an error too.
+    """
+
+    def __init__(self, jobs: Sequence[Callable[[], T]], *, workers: int | None = None, beside: bool = False):
+        self.jobs = list(jobs)
+        pooled_min = 2
+        if workers is None:
+            workers = figure_workers(len(self.jobs), beside=beside)
+            if beside and os.environ.get(FIGURE_WORKERS_ENV, "").strip() != "1":
+                pooled_min = 1
+        if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
+            raise InputError("workers", f"expected a positive integer, got {workers!r}")
+        self._pool: concurrent.futures.ProcessPoolExecutor | None = None
+        self._futures: list[concurrent.futures.Future[T]] = []
+        self._results: list[T] | None = None
+        self._number = next(_POOL_NUMBERS)
+        if workers >= pooled_min and self.jobs and "fork" in multiprocessing.get_all_start_methods():
+            ctx = multiprocessing.get_context("fork")
+            _JOBS[self._number] = self.jobs  # before the pool forks its workers (at the first submit)
+            self._pool = concurrent.futures.ProcessPoolExecutor(max_workers=min(workers, len(self.jobs)),
+                                                                mp_context=ctx, initializer=die_with_parent,
+                                                                initargs=(os.getpid(),))
+            self._futures = [self._pool.submit(_run_inherited, self._number, k) for k in range(len(self.jobs))]
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """End the worker processes (jobs not yet started are dropped)."""
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+        _JOBS.pop(self._number, None)
+
+    @property
+    def in_workers(self) -> bool:
+        """True when the jobs are being run in worker processes (else :meth:`results` runs them)."""
+        return self._pool is not None or (bool(self._futures) and self._results is None)
+
+    def results(self, *, share: bool = True) -> list[T]:
+        """The jobs' results, in order; waits for the workers, running the jobs that none has
+        started yet in this process meanwhile (``share=False``: only waits)."""
+        if self._results is None:
+            if self._pool is not None:
+                done: list[Any] = [None] * len(self.jobs)
+                ran = [False] * len(self.jobs)
+                # the workers take the jobs from the front; this process, now free, runs the ones
+                # no worker has started, from the back
+                for k in range(len(self.jobs) - 1, -1, -1):
+                    if not share or not self._futures[k].cancel():
+                        break
+                    done[k], ran[k] = self.jobs[k](), True
+                self._results = [d if r else fut.result() for d, r, fut in zip(done, ran, self._futures)]
+                self.close()
+            else:
+                self._results = [job() for job in self.jobs]
+        return self._results
+
+
 class FigureStep:
     """Figure specs being drawn: started on construction, collected by :meth:`result`.
 
@@ -107,17 +196,9 @@ class FigureStep:
         The figures of the context, in document order (:meth:`ReportFigure.render` draws one).
     png : bool
         Also render each figure to PNG (:data:`PDF_DPI`), for the PDF.
-    workers : int, optional
-        Processes to draw in (default: the environment variable :data:`FIGURE_WORKERS_ENV` if set,
-        else the usable cores, at most :data:`FIGURE_WORKERS_MAX`). Each figure is drawn whole in
-        one process from its spec alone, so the bytes do not depend on the number of workers;
-        with 1 (or one figure) everything is drawn in the calling process, by :meth:`result`.
-        Worker processes are forked (POSIX), so they start with this process's imports and the
-        specs (nothing of a spec is pickled); they start drawing at once, in document order.
-    beside : bool
-        The calling process keeps working meanwhile (the PDF's layout): by default one worker
-        process fewer than the cores, and a worker process even when that leaves one (with
-        :data:`FIGURE_WORKERS_ENV` = 1 everything is still drawn in the calling process).
+    workers, beside
+        As for :class:`DrawPool`, which draws the figures: each is drawn whole in one process
+        from its spec alone, so the bytes do not depend on the number of workers.
 
     Use as a context manager (or call :meth:`close`) so that the workers end on an error too.
     """
@@ -126,25 +207,9 @@ class FigureStep:
                  beside: bool = False):
         self.specs = list(specs)
         self.png = bool(png)
-        pooled_min = 2
-        if workers is None:
-            workers = figure_workers(len(self.specs), beside=beside)
-            if beside and os.environ.get(FIGURE_WORKERS_ENV, "").strip() != "1":
-                pooled_min = 1
-        if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
-            raise InputError("workers", f"expected a positive integer, got {workers!r}")
-        self._pool: concurrent.futures.ProcessPoolExecutor | None = None
-        self._futures: list[concurrent.futures.Future[tuple[str, bytes | None]]] = []
+        self._draws: DrawPool[tuple[str, bytes | None]] = DrawPool(
+            [functools.partial(_draw_one, s, self.png) for s in self.specs], workers=workers, beside=beside)
         self._result: dict[str, dict[str, Any]] | None = None
-        self._step = next(_STEP_NUMBERS)
-        if workers >= pooled_min and self.specs and "fork" in multiprocessing.get_all_start_methods():
-            ctx = multiprocessing.get_context("fork")
-            _STEPS[self._step] = self.specs  # before the pool forks its workers (at the first submit)
-            self._pool = concurrent.futures.ProcessPoolExecutor(max_workers=min(workers, len(self.specs)),
-                                                                mp_context=ctx, initializer=die_with_parent,
-                                                                initargs=(os.getpid(),))
-            self._futures = [self._pool.submit(_draw_inherited, self._step, k, self.png)
-                             for k in range(len(self.specs))]
 
     def __enter__(self) -> Self:
         return self
@@ -154,15 +219,16 @@ class FigureStep:
 
     def close(self) -> None:
         """End the worker processes (figures not yet drawn are dropped)."""
-        if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
-            self._pool = None
-        _STEPS.pop(self._step, None)
+        self._draws.close()
 
     @property
     def in_workers(self) -> bool:
         """True when the figures are being drawn in worker processes (else :meth:`result` draws them)."""
-        return self._pool is not None or (bool(self._futures) and self._result is None)
+        return self._draws.in_workers
+
+    @property
+    def _futures(self) -> list[concurrent.futures.Future[tuple[str, bytes | None]]]:
+        return self._draws._futures
 
     def png_sizes(self) -> dict[str, tuple[int, int]]:
         """Figure id -> ``(width, height)`` in pixels of its PNG, from each figure's size
@@ -190,19 +256,7 @@ class FigureStep:
         drawing the figures that none has started yet in this process meanwhile (``share=False``:
         only waits)."""
         if self._result is None:
-            if self._pool is not None:
-                drawn: list[tuple[str, bytes | None] | None] = [None] * len(self.specs)
-                # the workers take the figures from the front; this process, now free, draws the
-                # ones no worker has started, from the back (each is drawn whole from its spec,
-                # so the bytes are the same wherever it is drawn)
-                for k in range(len(self.specs) - 1, -1, -1):
-                    if not share or not self._futures[k].cancel():
-                        break
-                    drawn[k] = _draw_one(self.specs[k], self.png)
-                drawn = [d if d is not None else fut.result() for d, fut in zip(drawn, self._futures)]
-                self.close()
-            else:
-                drawn = [_draw_one(f, self.png) for f in self.specs]
+            drawn = self._draws.results(share=share)
             self._result = {
                 f.id: {"id": f.id, "number": f.number, "title": f.title, "caption": f.caption,
                        "svg": _inline_svg(svg), "file": f"figures/{f.id}.svg", "_svg_file": svg, "_png": data}
