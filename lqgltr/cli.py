@@ -317,8 +317,10 @@ def design_figures(design: Any, *, beside: bool = False) -> Any:
     ``LQGLTR_FIGURE_WORKERS``; ``beside``: one fewer, for the work this process does meanwhile);
     the bytes do not depend on the number of workers. Returns the pool, whose ``results()`` are
     one mapping file name -> bytes per plot; use it as a context manager.
+
+    matplotlib is not imported here: a worker imports it (0.3-0.4 s) beside this process, which
+    needs it only if it draws a plot that no worker has started (``results()``).
     """
-    plots.sigma_plot  # noqa: B018 -- load matplotlib before forking, not once per worker
     jobs = [functools.partial(_design_figure, pd, kind) for pd in design.plants for kind in DESIGN_FIGURES]
     return figure_step.DrawPool(jobs, beside=beside)
 

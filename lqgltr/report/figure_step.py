@@ -32,7 +32,6 @@ from lqgltr._cpus import usable_cpus
 from lqgltr._procs import die_with_parent
 from lqgltr.errors import InputError
 from lqgltr.report.context import ReportFigure
-from lqgltr.report.figures import figure_size, figure_to_png, figure_to_svg
 from lqgltr.report.pdf import PendingImages, figure_url
 
 __all__ = ["FIGURE_WORKERS_ENV", "FIGURE_WORKERS_MAX", "PDF_DPI", "DrawPool", "FigureStep", "draw_figures",
@@ -64,6 +63,9 @@ def _run_inherited(pool: int, k: int) -> Any:
 
 def _draw_one(spec: ReportFigure, png: bool) -> tuple[str, bytes | None]:
     """Draw one figure spec; return its SVG document and (for the PDF) its PNG bytes."""
+    # matplotlib is imported by the first figure, not by a DrawPool alone
+    from lqgltr.report.figures import figure_to_png, figure_to_svg
+
     fig = spec.render()
     svg = titled_svg(figure_to_svg(fig, spec.id), f"Fig. {spec.number}. {spec.title}")
     data = None
@@ -233,6 +235,8 @@ class FigureStep:
     def png_sizes(self) -> dict[str, tuple[int, int]]:
         """Figure id -> ``(width, height)`` in pixels of its PNG, from each figure's size
         (:func:`lqgltr.report.figures.figure_size`: nothing is drawn here)."""
+        from lqgltr.report.figures import figure_size
+
         sizes = {}
         for f in self.specs:
             w, h = figure_size(f.render)
