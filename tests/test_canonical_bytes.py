@@ -15,12 +15,20 @@ import json
 import re
 
 import numpy as np
+import pytest
 from matplotlib.figure import Figure
 from test_campaign_standin import standin_batch
 
-from lqgltr._io import CANONICAL_DIGITS, canonical_svg_ids, round_figure_data, save_figure
+from lqgltr._io import (
+    CANONICAL_DIGITS,
+    canonical_svg_ids,
+    figure_bytes,
+    round_figure_data,
+    save_figure,
+)
 from lqgltr.campaign.config import CampaignSpec, CaseSpec
 from lqgltr.campaign.runner import monte_carlo
+from lqgltr.errors import InputError
 from lqgltr.report import provenance
 from lqgltr.report.figures import figure_to_png, figure_to_svg, new_figure
 
@@ -60,6 +68,32 @@ def test_save_figure_files_do_not_depend_on_last_bit_noise(tmp_path):
     save_figure(_draw(1e-14, report=False), tmp_path / "b")
     for ext in ("svg", "png"):
         assert (tmp_path / f"a.{ext}").read_bytes() == (tmp_path / f"b.{ext}").read_bytes()
+
+
+def _constrained(noise: float = 0.0) -> Figure:
+    fig = _draw(noise, report=False)
+    fig.set_layout_engine("constrained")
+    return fig
+
+
+def test_figure_bytes_solves_the_layout_once_and_keeps_the_svg_of_a_figure_saved_alone():
+    """The SVG is drawn first, laid out as if alone (the bytes of an SVG-only save, whatever
+    order the formats are asked in); the PNG keeps its positions, so the layout engine runs once
+    per figure, and is the figure's again afterwards."""
+    alone = figure_bytes(_constrained(), ("svg",))["svg"]
+    calls = []
+    fig = _constrained()
+    engine = fig.get_layout_engine()
+    real = engine.execute
+    engine.execute = lambda f: calls.append(f) or real(f)
+    both = figure_bytes(fig, ("png", "svg"))
+    assert list(both) == ["png", "svg"] and both["svg"] == alone
+    assert both["png"].startswith(b"\x89PNG") and len(calls) == 1
+    assert fig.get_layout_engine() is engine
+    # the PNG is that of the SVG's layout, reproducibly
+    assert figure_bytes(_constrained(), ("png", "svg"))["png"] == both["png"]
+    with pytest.raises(InputError, match="formats"):
+        figure_bytes(_constrained(), ("png", "jpg"))
 
 
 def test_svg_ids_are_numbered_in_order_and_prefixed():

@@ -270,6 +270,36 @@ def test_design_literature_study_is_byte_deterministic(tmp_path, capsys):
     assert (b / "notes.txt").read_text() == "keep me"
 
 
+def test_design_draws_its_plots_while_it_computes_the_robust_margin(tmp_path, capsys, monkeypatch):
+    """The plot workers start as soon as the design exists and draw while this process computes
+    the robust stability margin; the files are those of a run that draws them in-process."""
+    import lqgltr.robust_study
+
+    events = []
+    real_figures, real_robust = cli.design_figures, lqgltr.robust_study.study_robustness
+
+    def figures(design, **kw):
+        pool = real_figures(design, **kw)
+        events.append(("figures", pool))
+        return pool
+
+    def robust(design, **kw):
+        events.append(("robust", events[-1][1].in_workers if events else None))
+        return real_robust(design, **kw)
+
+    monkeypatch.setattr(cli, "design_figures", figures)
+    monkeypatch.setattr(lqgltr.robust_study, "study_robustness", robust)
+    runs = {}
+    for workers in ("2", "1"):
+        monkeypatch.setenv("LQGLTR_FIGURE_WORKERS", workers)
+        events.clear()
+        code, _, err = run(["design", STUDIES / "distillation_lv.yaml", "--out", tmp_path / workers], capsys)
+        assert code == 0, err
+        assert [e[0] for e in events] == ["figures", "robust"] and events[1][1] == (workers == "2")
+        runs[workers] = {p.name: p.read_bytes() for p in (tmp_path / workers).iterdir()}
+    assert runs["1"] == runs["2"] and len(runs["1"]) == 5
+
+
 def test_design_remus_study_default_out_dir(tmp_path, capsys, monkeypatch):
     """`lqgltr design studies/remus_platoon.yaml` writes reports/remus_platoon/ under the cwd."""
     monkeypatch.chdir(tmp_path)

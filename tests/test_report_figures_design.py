@@ -63,3 +63,29 @@ def test_svg_title_is_the_figures_own():
     out = titled_svg(svg, "Fig. 3a. Singular values of A & B")
     assert '<svg xmlns="http://www.w3.org/2000/svg" version="1.1" role="img">\n <title>Fig. 3a. Singular values of A &amp; B</title>' in out
     assert out.endswith(" <metadata/>\n</svg>\n")
+
+
+def test_draw_pool_runs_inherited_closures_in_workers_and_the_unstarted_ones_here(monkeypatch):
+    """DrawPool (the report's figure step and ``lqgltr design``): jobs are inherited by forked
+    workers, never pickled (a lambda over a system works), results come in job order and equal
+    the serial ones; with LQGLTR_FIGURE_WORKERS=1 everything runs in the calling process (the
+    calling process running the jobs no worker has started: test_report.py, the figure step)."""
+    import os
+
+    from lqgltr.report.figure_step import FIGURE_WORKERS_ENV, DrawPool
+
+    jobs = [lambda k=k: (k, float(np.sum(TWO.A)) + k, os.getpid()) for k in range(6)]
+    with DrawPool(jobs, workers=1) as serial:
+        assert not serial.in_workers
+        got = serial.results()
+    assert [r[:2] for r in got] == [(k, float(k)) for k in range(6)] and {r[2] for r in got} == {os.getpid()}
+    with DrawPool(jobs, workers=2) as pool:
+        assert pool.in_workers
+        pooled = pool.results(share=False)  # only waits: every job ran in a worker
+    assert [r[:2] for r in pooled] == [r[:2] for r in got] and os.getpid() not in {r[2] for r in pooled}
+    monkeypatch.setenv(FIGURE_WORKERS_ENV, "1")
+    with DrawPool(jobs, beside=True) as here:
+        assert not here.in_workers and {r[2] for r in here.results()} == {os.getpid()}
+    monkeypatch.setenv(FIGURE_WORKERS_ENV, "2")
+    with DrawPool(jobs[:1], beside=True) as one:  # one job: one worker beside this process
+        assert one.in_workers and one.results()[0][:2] == (0, 0.0)
