@@ -318,9 +318,12 @@ def design_figures(design: Any, *, beside: bool = False) -> Any:
     the bytes do not depend on the number of workers. Returns the pool, whose ``results()`` are
     one mapping file name -> bytes per plot; use it as a context manager.
 
-    matplotlib is not imported here: a worker imports it (0.3-0.4 s) beside this process, which
-    needs it only if it draws a plot that no worker has started (``results()``).
+    matplotlib is imported here, before the workers fork, so that they inherit it: this process
+    needs it too (python-control, which the robust margin imports, loads it, and ``results()``
+    draws the plots that no worker has started); importing it in each worker instead cost 0.4 s
+    more CPU per process for the same wall time.
     """
+    plots.sigma_plot  # noqa: B018 -- matplotlib loaded once, before forking
     jobs = [functools.partial(_design_figure, pd, kind) for pd in design.plants for kind in DESIGN_FIGURES]
     return figure_step.DrawPool(jobs, beside=beside)
 
