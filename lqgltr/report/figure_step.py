@@ -29,10 +29,14 @@ from collections.abc import Callable, Sequence
 from typing import Any, Generic, Self, TypeVar
 
 from lqgltr._cpus import usable_cpus
+from lqgltr._lazy import lazy_module
 from lqgltr._procs import die_with_parent
 from lqgltr.errors import InputError
 from lqgltr.report.context import ReportFigure
 from lqgltr.report.pdf import PendingImages, figure_url
+
+# matplotlib: loaded by the first figure drawn, not by a DrawPool alone (``lqgltr design``)
+_figures = lazy_module("lqgltr.report.figures")
 
 __all__ = ["FIGURE_WORKERS_ENV", "FIGURE_WORKERS_MAX", "PDF_DPI", "DrawPool", "FigureStep", "draw_figures",
            "figure_workers"]
@@ -63,18 +67,15 @@ def _run_inherited(pool: int, k: int) -> Any:
 
 def _draw_one(spec: ReportFigure, png: bool) -> tuple[str, bytes | None]:
     """Draw one figure spec; return its SVG document and (for the PDF) its PNG bytes."""
-    # matplotlib is imported by the first figure, not by a DrawPool alone
-    from lqgltr.report.figures import figure_to_png, figure_to_svg
-
     fig = spec.render()
-    svg = titled_svg(figure_to_svg(fig, spec.id), f"Fig. {spec.number}. {spec.title}")
+    svg = titled_svg(_figures.figure_to_svg(fig, spec.id), f"Fig. {spec.number}. {spec.title}")
     data = None
     if png:
         # the SVG draw ran the constrained layout; keep its positions for the PNG (the layout is
         # in figure fractions and points, independent of the dpi) instead of solving it again,
         # which is half of a figure's drawing time
         fig.set_layout_engine("none")
-        data = figure_to_png(fig, dpi=PDF_DPI)
+        data = _figures.figure_to_png(fig, dpi=PDF_DPI)
     fig.clear()
     return svg, data
 
@@ -235,11 +236,9 @@ class FigureStep:
     def png_sizes(self) -> dict[str, tuple[int, int]]:
         """Figure id -> ``(width, height)`` in pixels of its PNG, from each figure's size
         (:func:`lqgltr.report.figures.figure_size`: nothing is drawn here)."""
-        from lqgltr.report.figures import figure_size
-
         sizes = {}
         for f in self.specs:
-            w, h = figure_size(f.render)
+            w, h = _figures.figure_size(f.render)
             sizes[f.id] = (int(w * PDF_DPI), int(h * PDF_DPI))  # the Agg canvas truncates, as here
         return sizes
 
