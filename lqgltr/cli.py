@@ -27,7 +27,7 @@ import warnings
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from lqgltr import __version__, campaign, mission, report  # lazy packages: loaded by their command
 from lqgltr import config as study_config
@@ -50,6 +50,9 @@ from lqgltr._text import EscapingWriter, text_table
 from lqgltr.study_checks import check_mission
 from lqgltr.errors import InputError
 from lqgltr.study_template import study_template
+
+if TYPE_CHECKING:
+    from lqgltr.report.figure_step import DrawPool
 
 # python-control, scipy and matplotlib: not needed for --help, --version or a refused argument
 study = lazy_module("lqgltr.study")
@@ -309,7 +312,7 @@ def _design_figure(pd: Any, kind: str) -> dict[str, bytes]:
     return {f"{kind}_{pd.name}.{fmt}": data for fmt, data in figure_bytes(fig).items()}
 
 
-def design_figures(design: Any, *, beside: bool = False) -> Any:
+def design_figures(design: Any, *, beside: bool = False) -> DrawPool[dict[str, bytes]]:
     """Start drawing the recovery plots of ``design`` (:data:`DESIGN_FIGURES` of every plant).
 
     They are independent, so they are drawn in forked worker processes
@@ -320,15 +323,16 @@ def design_figures(design: Any, *, beside: bool = False) -> Any:
 
     matplotlib is imported here, before the workers fork, so that they inherit it: this process
     needs it too (python-control, which the robust margin imports, loads it, and ``results()``
-    draws the plots that no worker has started); importing it in each worker instead cost 0.4 s
-    more CPU per process for the same wall time.
+    draws the plots that no worker has started); importing it in each worker instead costs 0.4 s
+    more CPU per worker.
     """
     plots.sigma_plot  # noqa: B018 -- matplotlib loaded once, before forking
     jobs = [functools.partial(_design_figure, pd, kind) for pd in design.plants for kind in DESIGN_FIGURES]
     return figure_step.DrawPool(jobs, beside=beside)
 
 
-def write_design(design: Any, out: Path, robustness: Sequence[Any] = (), *, figures: Any = None) -> list[str]:
+def write_design(design: Any, out: Path, robustness: Sequence[Any] = (), *,
+                 figures: DrawPool[dict[str, bytes]] | None = None) -> list[str]:
     """Write ``design.json`` (with the ``robustness`` of the plants that have an uncertainty box)
     and the recovery plots of ``design`` into the directory ``out``; return the file names.
 
