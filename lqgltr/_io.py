@@ -30,7 +30,13 @@ from typing import Any
 
 import numpy as np
 
-from lqgltr._atomic import atomic_create_text, atomic_output_dir, atomic_write_bytes, atomic_write_text, clean_stale
+from lqgltr._atomic import (
+    atomic_create_text,
+    atomic_output_dir,
+    atomic_write_bytes,
+    atomic_write_text,
+    clean_stale,
+)
 from lqgltr._paths import regular_file
 from lqgltr.errors import InputError
 
