@@ -68,6 +68,13 @@ class AugmentedPlant:
     labels: tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]
     name: str
 
+    @property
+    def system(self) -> SystemData:
+        """:attr:`plant` as a :class:`lqgltr.lti.SystemData` (its matrices and signal names),
+        without python-control."""
+        states, inputs, outputs = self.labels
+        return SystemData(*self.matrices, None, tuple(inputs), tuple(outputs), tuple(states))
+
     @cached_property
     def plant(self) -> control.StateSpace:
         """``(A_a, B_a, C_a, D_a)``: control inputs only; outputs = original outputs + error."""

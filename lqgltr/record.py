@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from inspect import getattr_static
 from typing import Any
 
 import numpy as np
@@ -223,8 +224,18 @@ def signal_list(names: Sequence[str], units: Sequence[str | None] | None = None)
     return [{"name": str(n), "unit": None if u is None else str(u)} for n, u in zip(names, units)]
 
 
+_MISSING = object()
+
+
+def _plant_system(pd: Any) -> Any:
+    """The design plant of ``pd``: its matrices (``pd.system``, no python-control system built)
+    when it has them, else ``pd.plant``."""
+    sysd = getattr_static(pd, "system", None)
+    return pd.system if sysd is not None else pd.plant
+
+
 def _signals(pd: Any) -> dict[str, list[dict[str, Any]]]:
-    sys = pd.plant
+    sys = _plant_system(pd)
     units = getattr(pd.data, "units", None) or (None, None, None)
     return {
         "states": signal_list(sys.state_labels, units[0]),
@@ -301,7 +312,7 @@ def design_record(pd: Any) -> dict[str, Any]:
         If ``pd`` is not a plant design.
     """
     for attr in ("data", "plant", "target", "ltr", "lqg", "choice", "zeros", "controller", "margins"):
-        if not hasattr(pd, attr):
+        if getattr_static(pd, attr, _MISSING) is _MISSING:  # not read: reading builds a python-control system
             raise InputError("pd", f"expected a PlantDesign (missing {attr!r}), got {type(pd).__name__}")
     d, res, i = pd.data, pd.ltr, pd.choice.index
     sem = side_semantics(d.side)
@@ -312,7 +323,7 @@ def design_record(pd: Any) -> dict[str, Any]:
         tgain, rgain = pd.target.L, res.state_gains[i]
     zeros = np.asarray(pd.zeros.zeros, dtype=complex)
     dt = getattr(pd, "dt", None)
-    K = pd.controller
+    K = pd.controller_system if getattr_static(pd, "controller_system", None) is not None else pd.controller
     i_err = np.asarray(res.recovery_error, dtype=float)
     margins = pd.margins.to_dict() if hasattr(pd.margins, "to_dict") else pd.margins
     return {
@@ -326,7 +337,7 @@ def design_record(pd: Any) -> dict[str, Any]:
         "signals": _signals(pd),
         "plant": {k: clean_matrix(getattr(d, k)) for k in ("A", "B", "C", "D", "E")},
         # the ZOH plant the discrete design was made on (null for a continuous design)
-        "sampled": None if dt is None else {k: clean_matrix(getattr(pd.plant, k)) for k in ("A", "B", "C", "D")},
+        "sampled": None if dt is None else {k: clean_matrix(getattr(_plant_system(pd), k)) for k in ("A", "B", "C", "D")},
         "weights": {k: clean_matrix(getattr(d, k)) for k in ("Q", "R", "N", "W0", "V", "G")},
         "weights_used": _weights(getattr(pd, "weights_used", None)),
         "target": {

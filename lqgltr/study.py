@@ -28,7 +28,8 @@ import dataclasses
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -38,12 +39,13 @@ from lqgltr.analysis.diskmargin import reuse_mu_searches
 from lqgltr.analysis.rho_margin import multiloop_alpha
 from lqgltr.config import ConfigError, PlantSpec, ResolvedPlant, StudyConfig
 from lqgltr.design._common import band_errors
-from lqgltr.design.discrete import c2d
+from lqgltr.design.discrete import discretize_data
 from lqgltr.design.ltr import choose_rho, ltr, ltr_with_lqg
 from lqgltr.design.recovery import RhoChoice, choose_rho_margin
 from lqgltr.design.riccati import kalman, lqr
 from lqgltr.design.squareup import square_up
 from lqgltr.errors import InputError
+from lqgltr.lti import SystemData
 from lqgltr.record import RECORD_VERSION, design_record
 from lqgltr.study_checks import check_design_rate
 from lqgltr.study_fields import EXPLICIT_PLANT_ARGS as _EXPLICIT_PLANT_ARGS
@@ -51,6 +53,9 @@ from lqgltr.study_fields import as_config_error as _as_config_error  # noqa: F40
 from lqgltr.study_fields import config_fields as _fields
 from lqgltr.study_fields import plant_arguments as _plant_arguments
 from lqgltr.study_types import LQRGuarantees, PlantDesigns, closed_loop_poles
+
+if TYPE_CHECKING:  # annotations only: a design builds python-control systems when they are read
+    import control
 
 __all__ = [
     "LQG_LOOP",
@@ -63,6 +68,7 @@ __all__ = [
     "design_plant",
     "design_study",
     "ltr_loop_name",
+    "plant_system",
     "redesign_at_rate",
     "redesign_ltr",
     "riccati_weights",
@@ -89,8 +95,9 @@ class PlantDesign:
         Plant name from the config.
     data : ResolvedPlant
         The plant and weights as matrices.
-    plant : control.StateSpace
-        The design plant (control inputs only).
+    system : lqgltr.lti.SystemData
+        The design plant (control inputs only) as matrices with its sample time and signal
+        names: what the design was computed on (:attr:`plant` is it as a python-control system).
     target : LQRResult or KalmanResult
         The target-loop design (LQR for ``side="input"``, Kalman filter for ``"output"``).
     ltr : LTRResult
@@ -101,10 +108,8 @@ class PlantDesign:
         The chosen ρ, its index in the sweep and its recovery error.
     zeros : ZerosResult
         Transmission zeros of the squared-up plant.
-    controller : control.StateSpace
-        Compensator at the chosen ρ, ``u = -K(s) y``.
     closed_loop_poles : ndarray
-        Poles of plant + ``controller``.
+        Poles of plant + :attr:`controller`.
     margins : object
         Margins table (target / LQG / LQG-LTR), from :func:`lqgltr.analysis.margins_table`.
     guarantees : object
@@ -131,13 +136,12 @@ class PlantDesign:
 
     name: str
     data: ResolvedPlant
-    plant: Any
+    system: SystemData
     target: Any
     ltr: Any
     lqg: Any
     choice: Any
     zeros: Any
-    controller: Any
     closed_loop_poles: np.ndarray
     margins: Any
     guarantees: Any
@@ -148,12 +152,31 @@ class PlantDesign:
     ltr_inputs: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
     weights_used: Mapping[str, np.ndarray | None] | None = None
 
+    @cached_property
+    def plant(self) -> control.StateSpace:
+        """The design plant (:attr:`system`) as a :class:`control.StateSpace`, built when first
+        read: named after the plant when continuous (``data.sys``), the ZOH plant of a discrete
+        design with ``dt`` set."""
+        return self.data.sys if self.dt is None else self.system.ss()
+
+    @property
+    def controller(self) -> control.StateSpace:
+        """Compensator at the chosen ρ, ``u = -K(s) y`` (``ltr.controllers[choice.index]``, built
+        when first read; :attr:`controller_system` gives its matrices)."""
+        return self.ltr.controllers[self.choice.index]
+
+    @property
+    def controller_system(self) -> SystemData:
+        """:attr:`controller` as a :class:`lqgltr.lti.SystemData` (its matrices, sample time and
+        signal names) without building the python-control system: what the mission runs."""
+        return _controller_system(self.system, self.ltr.controller_matrices(self.choice.index))
+
     @property
     def recovered_poles(self) -> np.ndarray:
         """Poles of the recovered half at the chosen rho: the Kalman filter ``eig(A - L C)``
         (input side) or the regulator ``eig(A - B K)`` (output side)."""
         d, i = self.data, self.choice.index
-        A, B, C = (np.asarray(X, dtype=float) for X in (self.ltr.plant.A, self.ltr.plant.B, self.ltr.plant.C))
+        A, B, C = (np.asarray(X, dtype=float) for X in (self.system.A, self.system.B, self.system.C))
         if d.side == "input":
             M = A - self.ltr.filter_gains[i] @ C
         else:
@@ -300,9 +323,24 @@ def redesign_ltr(pd: PlantDesign, *, Q: Any = None, R: Any = None, W0: Any = Non
     given = dataclasses.replace(d, **{k: np.asarray(v, dtype=float) for k, v in
                                       (("Q", Q), ("R", R), ("W0", W0), ("V", V)) if v is not None})
     w = riccati_weights(given, pd.dt)
-    F = lqr(pd.plant, w["Q"], w["R"], w["N"]).K
+    F = lqr(pd.system, w["Q"], w["R"], w["N"]).K
     rhos = [pd.choice.rho] if rho is None else np.atleast_1d(np.asarray(rho, dtype=float)).tolist()
-    return ltr(pd.plant, F, w["W0"], w["V"], rhos, side="input", G=w["G"], square_up=pd.ltr.dummy_columns)
+    return ltr(pd.system, F, w["W0"], w["V"], rhos, side="input", G=w["G"], square_up=pd.ltr.dummy_columns)
+
+
+def plant_system(d: ResolvedPlant) -> SystemData:
+    """The design plant of a resolved plant as a :class:`lqgltr.lti.SystemData`: continuous, with
+    the signal names of :attr:`ResolvedPlant.sys <lqgltr.config.ResolvedPlant.sys>` (the same
+    plant, without python-control)."""
+    states, inputs, outputs = d.labels if d.labels is not None else (None, None, None)
+    return SystemData(d.A, d.B, d.C, d.D, None, None if inputs is None else tuple(inputs),
+                      None if outputs is None else tuple(outputs), None if states is None else tuple(states))
+
+
+def _controller_system(plant: SystemData, mats: tuple[np.ndarray, ...]) -> SystemData:
+    """A compensator of ``plant`` as :class:`SystemData`: inputs named as the plant's outputs,
+    outputs as its inputs (the names :func:`lqgltr.ltr` gives its controllers), same period."""
+    return SystemData(*mats, plant.dt, plant.output_labels, plant.input_labels)
 
 
 def _design(d: ResolvedPlant, prefix: str = "plant", plant_fields: Mapping[str, str] | None = None,
@@ -313,13 +351,13 @@ def _design(d: ResolvedPlant, prefix: str = "plant", plant_fields: Mapping[str, 
     pf = dict(plant_fields if plant_fields is not None else _EXPLICIT_PLANT_ARGS)
     sq_fields = {"square_up": "square_up", "zeros": "square_up.zeros", "candidates": "square_up",
                  "seed": "square_up", "radius": "square_up"}
-    plant = d.sys
+    plant = plant_system(d)  # matrices: python-control is not needed to design (docs/performance.md)
     dt = None if d.design_rate is None else 1.0 / d.design_rate
     if dt is not None:
         check_design_rate(d.A, d.design_rate, f"{prefix}.design_rate")  # a representable ZOH plant (study_checks)
         # discrete route: the ZOH plant at the implementation rate (weights: riccati_weights)
         with _fields(prefix, {"dt": "design_rate", "K": "design_rate"}):  # e^(A dt) overflowing: the rate
-            plant = c2d(plant, dt)
+            plant = discretize_data(plant, dt)
     used = riccati_weights(d, dt)
     W0s, Vs = used["W0"], used["V"]
     if d.side == "input":
@@ -351,13 +389,13 @@ def _design(d: ResolvedPlant, prefix: str = "plant", plant_fields: Mapping[str, 
             rate = d.recovery.rate if d.recovery.rate is not None else d.design_rate
             margin_choice = choose_rho_margin(
                 res, d.fraction, multiloop_alpha,  # disk_margins(L).multiloop.alpha, without the loop-at-a-time peaks
-                dt=None if rate is None else 1.0 / rate, sides=(d.side,))
+                dt=None if rate is None else 1.0 / rate, sides=(d.side,), as_data=True)
             i = margin_choice.index
             choice = RhoChoice(rho=margin_choice.rho, index=i, error=float(band_errors[i]))
         else:
             choice = choose_rho(res, d.tol, d.band)
     zeros = res.zeros  # of the squared plant (the plant when unsquared), computed by the sweep
-    controller = res.controllers[choice.index]
+    controller = _controller_system(plant, res.controller_matrices(choice.index))
     Pm = tuple(np.asarray(X, dtype=float) for X in (plant.A, plant.B, plant.C, plant.D))
     cl = closed_loop_poles(*Pm, controller)
     unstable = np.abs(cl) >= 1 if dt is not None else cl.real >= 0
@@ -368,7 +406,7 @@ def _design(d: ResolvedPlant, prefix: str = "plant", plant_fields: Mapping[str, 
     loops: dict[str, Any] = {}
     if d.side == "input":
         loops[TARGET_LOOP] = None  # the state-feedback target F (sI - A)^{-1} B, or F (zI - A)^{-1} B
-    loops[LQG_LOOP] = lqg.controllers[0]
+    loops[LQG_LOOP] = _controller_system(plant, lqg.controller_matrices(0))
     loops[ltr_loop_name(choice.rho)] = controller
     table = margins_table(plant, loops, F=F if d.side == "input" else None) if margins else None
     guarantees = None
@@ -381,8 +419,8 @@ def _design(d: ResolvedPlant, prefix: str = "plant", plant_fields: Mapping[str, 
             )
         guarantees = LQRGuarantees(ok=True, violations=(), diagonal_R=bool(np.allclose(d.R, np.diag(np.diag(d.R)))))
     return PlantDesign(
-        name=d.name, data=d, plant=plant, target=target, ltr=res, lqg=lqg, choice=choice,
-        zeros=zeros, controller=controller, closed_loop_poles=cl, margins=table,
+        name=d.name, data=d, system=plant, target=target, ltr=res, lqg=lqg, choice=choice,
+        zeros=zeros, closed_loop_poles=cl, margins=table,
         guarantees=guarantees, band_errors=band_errors, margin_choice=margin_choice, dt=dt,
         ltr_inputs=(np.asarray(F, dtype=float), np.asarray(W0, dtype=float), np.asarray(V, dtype=float)),
         weights_used=used,

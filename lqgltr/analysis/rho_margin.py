@@ -16,6 +16,7 @@ from lqgltr.analysis.diskmargin import _multiloop_alpha
 from lqgltr.design.recovery import RhoMarginChoice
 from lqgltr.design.recovery import choose_rho_margin as _choose
 from lqgltr.errors import InputError
+from lqgltr.lti import SystemData
 
 if TYPE_CHECKING:  # annotations only: importing python-control costs about a second
     import control
@@ -23,8 +24,9 @@ if TYPE_CHECKING:  # annotations only: importing python-control costs about a se
 __all__ = ["choose_rho_margin", "multiloop_alpha"]
 
 
-def multiloop_alpha(loop: control.StateSpace, skew: float = 0.0) -> float:
-    """Multiloop disk margin ``alpha`` of a square loop (continuous or sampled).
+def multiloop_alpha(loop: control.StateSpace | SystemData, skew: float = 0.0) -> float:
+    """Multiloop disk margin ``alpha`` of a square loop (continuous or sampled; a python-control
+    system, a :class:`lqgltr.lti.SystemData` or an ``(A, B, C[, D])`` tuple).
 
     ``disk_margins(loop, skew=skew).multiloop.alpha`` (Seiler, Packard & Gahinet 2020) without
     computing the loop-at-a-time margins: with two or more channels their exact peaks serve
@@ -52,8 +54,8 @@ def choose_rho_margin(result: Any, fraction: float, alpha: Callable[[control.Sta
     >>> lqgltr.choose_rho_margin(res, 0.5).rho >= 0
     True
     """
-    if alpha is None:
-        return _choose(result, fraction, lambda L: multiloop_alpha(L, skew), **kwargs)
+    if alpha is None:  # lqgltr's routine reads the loops as matrices: no python-control system is built
+        return _choose(result, fraction, lambda L: multiloop_alpha(L, skew), **{**kwargs, "as_data": True})
     if skew != 0.0:
         raise InputError("skew", "applies to the default margin routine; build it into alpha instead")
     return _choose(result, fraction, alpha, **kwargs)

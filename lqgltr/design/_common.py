@@ -3,7 +3,8 @@ r"""Shared pieces of the design layer: formatting, band maxima, loops.
 * :func:`fmt_complex` is the one formatting helper of eigenvalues / zeros in messages;
 * :func:`band_max` is the one row-wise maximum of recovery-error curves (skipping points on a
   pole of a loop, where the curve is NaN), :func:`band_errors` the same restricted to a band;
-* :func:`loop_ss` builds ``K P`` or ``P K`` with the plant's signal names.
+* :func:`loop_ss` builds ``K P`` or ``P K`` with the plant's signal names (:func:`loop_data`: the
+  same loop as matrices, without python-control).
 
 Reading systems, sample times, stability regions, PBH tests and the design frequency grid live
 in :mod:`lqgltr.lti`; their names are re-exported here for the modules of the design layer.
@@ -15,7 +16,6 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from lqgltr._lazy import lazy_module
 from lqgltr.errors import InputError
 from lqgltr.lti import (
     SystemData,
@@ -28,10 +28,8 @@ from lqgltr.lti import (
     unstable_part,
 )
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # annotations only: importing it costs about a second (docs/performance.md)
     import control
-else:  # loaded on first use: importing it costs about a second (docs/performance.md)
-    control = lazy_module("control")
 
 __all__ = [
     "SystemData",
@@ -41,6 +39,7 @@ __all__ = [
     "default_omega",
     "fmt_complex",
     "is_system",
+    "loop_data",
     "loop_ss",
     "stable_region",
     "system_data",
@@ -96,9 +95,13 @@ def band_errors(curves: np.ndarray, omega: np.ndarray, band: Any = None, *, grid
 
 def loop_ss(d: SystemData, Kc: tuple[np.ndarray, ...], side: str) -> control.StateSpace:
     """``K P`` (input side) or ``P K`` (output side) with the plant's signal names (D = 0)."""
+    return loop_data(d, Kc, side).ss()
+
+
+def loop_data(d: SystemData, Kc: tuple[np.ndarray, ...], side: str) -> SystemData:
+    """:func:`loop_ss` as a :class:`SystemData` (the same matrices, period and signal names)."""
     Ak, Bk, Ck, Dk = Kc
     n, nk = d.A.shape[0], Ak.shape[0]
-    extra = () if d.dt is None else (d.dt,)
     if side == "input":
         A = np.block([[d.A, np.zeros((n, nk))], [Bk @ d.C, Ak]])
         B = np.vstack([d.B, np.zeros((nk, d.B.shape[1]))])
@@ -109,5 +112,5 @@ def loop_ss(d: SystemData, Kc: tuple[np.ndarray, ...], side: str) -> control.Sta
         B = np.vstack([Bk, d.B @ Dk])
         C = np.hstack([np.zeros((d.C.shape[0], nk)), d.C])
         names = list(d.output_labels) if d.output_labels else None
-    kw = {} if names is None else {"inputs": names, "outputs": names}
-    return control.ss(A, B, C, np.zeros((C.shape[0], B.shape[1])), *extra, **kw)
+    labels = None if names is None else tuple(names)
+    return SystemData(A, B, C, np.zeros((C.shape[0], B.shape[1])), d.dt, labels, labels)

@@ -34,6 +34,7 @@ from lqgltr.design.recovery import recovery_error_curve
 from lqgltr.design.riccati import LQRResult, lqr, real_array, weight
 from lqgltr.errors import InputError
 from lqgltr.lti import (
+    SystemData,
     c2d_matrices,
     check_dt,
     check_method,
@@ -48,7 +49,7 @@ if TYPE_CHECKING:
 else:  # loaded on first use: importing it costs about a second (docs/performance.md)
     control = lazy_module("control")
 
-__all__ = ["LQRDResult", "c2d", "discretize", "lqrd", "sampled_cost", "sampled_loop_deviation", "zoh_hold_factor"]
+__all__ = ["LQRDResult", "c2d", "discretize", "discretize_data", "lqrd", "sampled_cost", "sampled_loop_deviation", "zoh_hold_factor"]
 
 
 def _data(name: str, sys: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -96,16 +97,24 @@ def discretize(K: Any, dt: float, method: str = "zoh", *, prewarp: float | None 
 
     Notes
     -----
-    zoh, foh, impulse and tustin are :func:`scipy.signal.cont2discrete` (tustin is its
-    ``bilinear``); matched follows MATLAB's ``c2d(sys, T, 'matched')``. Pre-warping is done by
-    calling the plain bilinear transform with the period ``T' = 2 tan(w0 T / 2) / w0``
-    (Franklin, Powell & Workman 1998, sec. 6.3.2).
+    zoh, foh, impulse and tustin give the matrices of :func:`scipy.signal.cont2discrete` (tustin
+    is its ``bilinear``; zoh is computed as it does, with :func:`scipy.linalg.expm`:
+    :mod:`lqgltr.lti.discretize`); matched follows MATLAB's ``c2d(sys, T, 'matched')``.
+    Pre-warping is done by calling the plain bilinear transform with the period
+    ``T' = 2 tan(w0 T / 2) / w0`` (Franklin, Powell & Workman 1998, sec. 6.3.2).
     """
+    return discretize_data(K, dt, method, prewarp=prewarp).ss()
+
+
+def discretize_data(K: Any, dt: float, method: str = "zoh", *, prewarp: float | None = None) -> SystemData:
+    """:func:`discretize` as a :class:`lqgltr.lti.SystemData` (the same matrices, period and
+    signal names), without building a python-control system: the ZOH plant of a study's discrete
+    design (:mod:`lqgltr.study`). Arguments and errors are those of :func:`discretize`."""
     d = system_data("K", K, discrete=False)
     T = _dt(dt)
     check_method(method)
     Ad, Bd, Cd, Dd = c2d_matrices(d.A, d.B, d.C, d.D, T, method, prewarp=prewarp, name="K")
-    return control.ss(Ad, Bd, Cd, Dd, T, **d.labels())
+    return SystemData(Ad, Bd, Cd, Dd, T, d.input_labels, d.output_labels, d.state_labels)
 
 
 #: MATLAB's name of :func:`discretize`: ``c2d(sys, dt)`` is the zero-order-hold equivalent.

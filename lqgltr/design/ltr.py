@@ -141,6 +141,9 @@ class LTRResult:
     zeros : ZerosResult or None
         The transmission zeros of the plant used for recovery (``plant_zeros`` with its normal
         rank).
+    plant_system : SystemData or None
+        :attr:`plant` as matrices (with its sample time and signal names), read without building
+        the python-control system.
     """
 
     rho: np.ndarray
@@ -159,6 +162,7 @@ class LTRResult:
     estimator: str | None = None
     innovation_gains: tuple[np.ndarray, ...] = ()
     zeros: ZerosResult | None = field(default=None, repr=False)
+    plant_system: SystemData | None = field(default=None, repr=False)
 
     @property
     def controller(self) -> control.StateSpace:
@@ -179,6 +183,12 @@ class LTRResult:
     def plant(self) -> control.StateSpace:
         """The plant ``(A, B, C, 0)`` with its sample time and signal names."""
         return self.systems[2]
+
+    def target_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(A, B, C, D)`` of :attr:`target_loop` without building the system object."""
+        return self.systems.matrices(0) if isinstance(self.systems, _Systems) else tuple(
+            np.asarray(X, dtype=float) for X in (self.target_loop.A, self.target_loop.B, self.target_loop.C,
+                                                 self.target_loop.D))
 
     def controller_matrices(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``(Ak, Bk, Ck, Dk)`` of ``controllers[i]`` without building the system object."""
@@ -213,7 +223,8 @@ class _Systems(Sequence):
         return self._built[j]
 
     def matrices(self, i: int) -> tuple[np.ndarray, ...]:
-        """The first four arguments of ``specs[i]`` (the state-space matrices of a compensator)."""
+        """The first four arguments of ``specs[i]`` (the state-space matrices of a compensator, a
+        loop's plant data excepted)."""
         return tuple(self._specs[range(len(self._specs))[i]][1][:4])
 
     def __repr__(self) -> str:
@@ -573,6 +584,7 @@ def assemble(prob: LTRProblem, extra: np.ndarray | None, sw: Sweep, zeros: Zeros
         estimator=prob.estimator,
         innovation_gains=tuple(g[2] for g in sw.gains) if prob.current else (),
         zeros=zeros,
+        plant_system=d,
     )
 
 

@@ -29,22 +29,23 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from inspect import getattr_static
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from lqgltr._lazy import lazy_module
 from lqgltr._validate import as_vector
-from lqgltr.design._common import band_errors, loop_ss
+from lqgltr.design._common import band_errors, loop_data
 from lqgltr.errors import InputError
-from lqgltr.lti import SystemData, c2d_matrices, check_dt, check_method, same_dt, zoh
+from lqgltr.lti import SystemData, c2d_matrices, check_dt, check_method, same_dt, system_data, zoh
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # annotations only: importing it costs about a second (docs/performance.md)
     import control
-else:  # loaded on first use: importing it costs about a second (docs/performance.md)
-    control = lazy_module("control")
 
 __all__ = ["RhoChoice", "RhoMarginChoice", "choose_rho", "choose_rho_margin", "recovery_error_curve"]
+
+
+_MISSING = object()
 
 
 @dataclass(frozen=True)
@@ -111,7 +112,9 @@ def recovery_error_curve(LT: np.ndarray, Lr: np.ndarray, side: str = "input") ->
 
 def _check_result(result: Any) -> None:
     """An :class:`~lqgltr.design.ltr.LTRResult` (checked by its fields: ltr.py imports this module)."""
-    if not all(hasattr(result, a) for a in ("rho", "error_curves", "omega", "controllers", "target_loop", "plant")):
+    # looked up statically: reading target_loop or plant builds a python-control system
+    if any(getattr_static(result, a, _MISSING) is _MISSING
+           for a in ("rho", "error_curves", "omega", "controllers", "target_loop", "plant")):
         raise TypeError(f"result: expected an LTRResult, got {type(result).__name__}")
 
 
@@ -184,8 +187,9 @@ class RhoMarginChoice:
     evaluated: tuple[tuple[float, dict[str, float]], ...]
 
 
-def _sampled(K: control.StateSpace, dt: float | None, method: str) -> tuple[np.ndarray, ...]:
-    mats = tuple(np.asarray(M, dtype=float) for M in (K.A, K.B, K.C, K.D))
+def _sampled(K: Any, dt: float | None, method: str) -> tuple[np.ndarray, ...]:
+    """``(A, B, C, D)`` of a compensator (a system, or its matrices), sampled at ``dt`` by ``method``."""
+    mats = tuple(np.asarray(M, dtype=float) for M in (K if isinstance(K, tuple) else (K.A, K.B, K.C, K.D)))
     if dt is None:
         return mats
     return c2d_matrices(*mats, dt, method, name="result.controllers")
@@ -200,6 +204,7 @@ def choose_rho_margin(
     method: str = "zoh",
     sides: tuple[str, ...] = ("input",),
     baseline: control.StateSpace | None = None,
+    as_data: bool = False,
 ) -> RhoMarginChoice:
     r"""Smallest ``rho`` whose loop reaches ``fraction`` of the target's multiloop disk margin.
 
@@ -230,6 +235,10 @@ def choose_rho_margin(
         Where the margin must reach the fraction.
     baseline : control.StateSpace, optional
         Plain-LQG compensator whose margins the loop must not fall below.
+    as_data : bool
+        ``True``: ``alpha`` receives each loop as a :class:`lqgltr.lti.SystemData` (the same
+        matrices, period and signal names; lqgltr's margin routines read it), so no
+        python-control system is built. ``False`` (default): a :class:`control.StateSpace`.
 
     Returns
     -------
@@ -250,7 +259,8 @@ def choose_rho_margin(
     sides = tuple(sides)
     if not sides or any(s not in ("input", "output") for s in sides) or len(set(sides)) != len(sides):
         raise InputError("sides", f"must be distinct values of 'input', 'output', got {sides!r}")
-    plant = result.plant
+    ps = getattr(result, "plant_system", None)
+    plant = ps if ps is not None else system_data("result.plant", result.plant)
     pdt = None if plant.dt in (0, None) else float(plant.dt)
     T = None if dt is None else check_dt("dt", dt, continuous_ok=False)
     if pdt is not None:
@@ -263,21 +273,26 @@ def choose_rho_margin(
     if sample is not None:
         mats = zoh(*mats, sample, name="result.plant")
     P = SystemData(*mats, T)
-    tgt = result.target_loop
-    tmats = tuple(np.asarray(M, dtype=float) for M in (tgt.A, tgt.B, tgt.C, tgt.D))
+    tgt = result.target_matrices() if hasattr(result, "target_matrices") else (
+        result.target_loop.A, result.target_loop.B, result.target_loop.C, result.target_loop.D)
+    tmats = tuple(np.asarray(M, dtype=float) for M in tgt)
     if sample is not None:
         tmats = zoh(*tmats, sample, name="result.target_loop")
-    extra = () if T is None else (T,)
-    a_target = float(alpha(control.ss(*tmats, *extra)))
 
-    def margins(K: control.StateSpace) -> dict[str, float]:
+    def system(L: SystemData) -> Any:
+        return L if as_data else L.ss()
+
+    a_target = float(alpha(system(SystemData(*tmats, T))))
+
+    def margins(K: Any) -> dict[str, float]:
         Km = _sampled(K, sample, method)
-        return {s: float(alpha(loop_ss(P, Km, s))) for s in sides}
+        return {s: float(alpha(system(loop_data(P, Km, s)))) for s in sides}
 
     base = margins(baseline) if baseline is not None else {}
     evaluated: list[tuple[float, dict[str, float]]] = []
-    for i, (r, K) in enumerate(zip(result.rho, result.controllers)):
-        a = margins(K)
+    for i, r in enumerate(result.rho):
+        a = margins(result.controller_matrices(i) if hasattr(result, "controller_matrices")
+                    else result.controllers[i])
         evaluated.append((float(r), a))
         if all(a[s] >= fraction * a_target and a[s] >= base.get(s, -np.inf) for s in sides):
             return RhoMarginChoice(rho=float(r), index=i, alpha=a, target_alpha=a_target, baseline_alpha=base,

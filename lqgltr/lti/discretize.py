@@ -12,8 +12,14 @@ r"""Discretization of a continuous state-space model: the one implementation of 
   T/2)/\omega_0`, Franklin, Powell & Workman 1998, sec. 6.3.2);
 * ``"matched"``: pole-zero matching (SISO), MATLAB's ``c2d(sys, T, 'matched')`` semantics.
 
-The first four are :func:`scipy.signal.cont2discrete` (``"tustin"`` is its ``"bilinear"``),
-whose results are returned unchanged. ``"matched"`` (scipy has none) maps every finite pole and
+``"foh"``, ``"impulse"`` and ``"tustin"`` are :func:`scipy.signal.cont2discrete` (``"tustin"`` is
+its ``"bilinear"``), whose results are returned unchanged. ``"zoh"`` is the same computation as
+its ``"zoh"`` (the exponential of the block matrix ``[[A, B], [0, 0]] T``, Van Loan, "Computing
+integrals involving the matrix exponential", IEEE TAC 23(3), 1978; Franklin, Powell & Workman
+1998, sec. 6.3.1) done here with :func:`scipy.linalg.expm`, so the sampling that every discrete
+design and every mission run needs does not import scipy.signal (half a second,
+``docs/performance.md``); the matrices are bit for bit those of scipy.signal
+(``tests/test_discretize.py``). ``"matched"`` (scipy has none) maps every finite pole and
 zero by :math:`z = e^{sT}`; of the :math:`r` zeros at infinity (the relative degree),
 :math:`r - 1` are placed at :math:`z = -1` (the Nyquist frequency) and one is kept at infinity,
 so the result is strictly proper when the model is, as MATLAB does (e.g. ``11/(s^2 + s)`` at
@@ -34,6 +40,7 @@ import warnings
 from typing import TYPE_CHECKING
 
 import numpy as np
+import scipy.linalg as sla
 
 from lqgltr._lazy import lazy_module
 from lqgltr.errors import InputError
@@ -105,8 +112,17 @@ def _matched(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, T: floa
 
 def _zero_gain(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, T: float) -> Matrices:
     """A model with no transfer (``G = 0``): its ZOH equivalent, also zero."""
-    Ad, Bd, Cd, Dd, _ = sig.cont2discrete((A, B, C, D), T, method="zoh")
-    return Ad, Bd, Cd, Dd
+    return _zoh(A, B, C, D, T)
+
+
+def _zoh(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, T: float) -> Matrices:
+    """Zero-order-hold equivalent: ``e^([[A, B], [0, 0]] T) = [[A_d, B_d], [0, I]]`` (Van Loan
+    1978), the operations of :func:`scipy.signal.cont2discrete`'s ``"zoh"`` in its order (the same
+    bits); ``C`` and ``D`` are returned as given."""
+    n, m = A.shape[0], B.shape[1]
+    em = np.vstack((np.hstack((A, B)), np.hstack((np.zeros((m, n)), np.zeros((m, m))))))
+    ms = sla.expm(T * em)[:n, :]
+    return ms[:, 0:A.shape[1]], ms[:, A.shape[1]:], C, D
 
 
 def c2d_matrices(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, dt: float, method: str = "zoh",
@@ -141,6 +157,8 @@ def c2d_matrices(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, dt:
     with np.errstate(over="ignore", invalid="ignore"):
         if method == "matched":
             out = _matched(A, B, C, D, T, name)
+        elif method == "zoh":
+            out = _zoh(A, B, C, D, T)
         else:
             if method == "impulse" and np.any(D != 0):
                 raise InputError(name, "method 'impulse' needs a strictly proper system (D = 0)")

@@ -126,8 +126,10 @@ def _is_transfer_function(obj: Any) -> bool:
 
 
 def is_system(obj: Any) -> bool:
-    """True for a python-control LTI system (StateSpace or TransferFunction)."""
-    return is_statespace(obj) or _is_transfer_function(obj)
+    """True for a system argument that is not a bare matrix: a python-control LTI system
+    (StateSpace or TransferFunction) or a :class:`SystemData` (the design layer's own plants,
+    which keep python-control off the run path)."""
+    return isinstance(obj, SystemData) or is_statespace(obj) or _is_transfer_function(obj)
 
 
 @dataclass(frozen=True, eq=False)

@@ -27,7 +27,7 @@ import scipy.linalg as sla
 
 from lqgltr._lazy import lazy_module
 from lqgltr.errors import InputError
-from lqgltr.lti import ss_data, zoh
+from lqgltr.lti import SystemData, is_statespace, is_system, ss_data, zoh
 from lqgltr.mission.config import same_period
 
 if TYPE_CHECKING:
@@ -43,20 +43,32 @@ N_MEAS = 3
 N_ACT = 2
 
 
-def _check_compensator(name: str, K: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Return continuous ``(A, B, C, D)`` of a compensator with 3 inputs and 2 (real) outputs.
+def _sample_time(K: Any) -> float | None:
+    """The period of a discrete compensator, None for a continuous one (python-control's
+    ``dt = 0``/``None``); ``dt = True`` is returned as is, to be refused."""
+    dt = K.dt
+    return None if dt is None or (not isinstance(dt, bool) and dt == 0) else dt
 
-    A compensator from an LTR design that was squared up may carry a third output for the
-    dummy input (Okamoto et al. 2004, sec. III: "a zero row to the LQR controller gain"); it is
+
+def _compensator(name: str, K: Any) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], float | None]:
+    """Continuous or sampled ``(A, B, C, D)`` of a compensator with 3 inputs and 2 (real) outputs,
+    and its period (None: continuous).
+
+    ``K`` is a :class:`control.StateSpace` (or TransferFunction) or a
+    :class:`lqgltr.lti.SystemData` (the design's compensator as matrices,
+    :attr:`lqgltr.study.PlantDesign.controller_system`: no python-control system is built). A
+    compensator from an LTR design that was squared up may carry a third output for the dummy
+    input (Okamoto et al. 2004, sec. III: "a zero row to the LQR controller gain"); it is
     accepted, and dropped, only if that row is identically zero.
     """
-    if isinstance(K, control.TransferFunction):
+    if is_system(K) and not isinstance(K, SystemData) and not is_statespace(K):  # a transfer function
         K = control.ss(K)
-    if not isinstance(K, control.StateSpace):
+    if not (isinstance(K, SystemData) or is_statespace(K)):
         raise InputError(name, f"expected a control.StateSpace compensator, got {type(K).__name__}")
-    if K.isdtime(strict=True) and (K.dt is True or not (isinstance(K.dt, (int, float)) and np.isfinite(K.dt) and K.dt > 0)):
+    dt = _sample_time(K)
+    if dt is not None and (dt is True or not (isinstance(dt, (int, float)) and np.isfinite(dt) and dt > 0)):
         raise InputError(name, f"a discrete compensator needs a numeric sampling period dt (the controller period), got dt={K.dt!r}")
-    if K.isdtime(strict=True):  # already sampled: its matrices as they are (ss_data takes continuous only)
+    if dt is not None:  # already sampled: its matrices as they are (ss_data takes continuous only)
         A, B, C, D = (np.array(M, dtype=float, ndmin=2) for M in (K.A, K.B, K.C, K.D))
         if not all(np.all(np.isfinite(M)) for M in (A, B, C, D)):
             raise InputError(name, "compensator matrices must be finite")
@@ -73,9 +85,9 @@ def _check_compensator(name: str, K: Any) -> tuple[np.ndarray, np.ndarray, np.nd
         if extra > 1e-9 * scale:
             raise InputError(name, f"outputs beyond (thrust, rudder) must be identically zero (dummy inputs), got max |entry| {extra:.3g}")
         C, D = C[:N_ACT], D[:N_ACT]
-    if not K.isdtime(strict=True) and A.shape[0] and np.max(np.linalg.eigvals(A).real) > 1e6:
+    if dt is None and A.shape[0] and np.max(np.linalg.eigvals(A).real) > 1e6:
         raise InputError(name, "compensator poles are too fast to sample")
-    return A, B, C, D
+    return (A, B, C, D), None if dt is None else float(dt)
 
 
 @dataclass(frozen=True)
@@ -132,7 +144,7 @@ def discretize_compensator(K: Any, dt: float, anti_windup: bool = True, name: st
 
     Parameters
     ----------
-    K : control.StateSpace
+    K : control.StateSpace or lqgltr.lti.SystemData
         Continuous compensator, or a discrete one sampled at ``dt``; 3 inputs
         ``(u - u_o, psi - psi_d, e_x)``, 2 outputs ``(T - T_o, delta_r)`` (a third, identically
         zero dummy output is dropped).
@@ -154,11 +166,11 @@ def discretize_compensator(K: Any, dt: float, anti_windup: bool = True, name: st
     """
     if not (isinstance(dt, (int, float)) and np.isfinite(dt) and dt > 0):
         raise InputError("dt", f"must be a positive number, got {dt!r}")
-    A, B, C, D = _check_compensator(name, K)
+    (A, B, C, D), dtK = _compensator(name, K)
     n = A.shape[0]
-    if K.isdtime(strict=True):
-        if not same_period(float(K.dt), dt):
-            raise InputError(name, f"discrete compensator has dt={float(K.dt):g} s, but the controller period is {dt:g} s "
+    if dtK is not None:
+        if not same_period(dtK, dt):
+            raise InputError(name, f"discrete compensator has dt={dtK:g} s, but the controller period is {dt:g} s "
                                    "(mission.controller_rate); sample it at the controller period or pass it continuous")
         M = _antiwindup_gain(A, C, discrete=True) if anti_windup else np.zeros((n, N_ACT))
         if anti_windup and n and np.max(np.abs(np.linalg.eigvals(A + M @ C))) >= 1.0:
@@ -178,23 +190,25 @@ class MissionControllers:
 
     Attributes
     ----------
-    leader : control.StateSpace
+    leader : control.StateSpace or lqgltr.lti.SystemData
         Leader's compensator, designed on (3.7)-(3.8): continuous (sampled with a ZOH at the
-        controller rate) or already discrete with ``dt`` equal to the controller period.
-    follower : control.StateSpace
+        controller rate) or already discrete with ``dt`` equal to the controller period. From
+        :func:`controllers_from_design` a :class:`~lqgltr.lti.SystemData` (the design's
+        compensator as matrices, no python-control system built).
+    follower : control.StateSpace or lqgltr.lti.SystemData
         Followers' compensator, designed on (3.4)-(3.5), continuous or discrete likewise.
     speed, thrust : float
         Operating point of the design plant (paper: 1.5 m/s, 8.718 N).
     """
 
-    leader: control.StateSpace
-    follower: control.StateSpace
+    leader: control.StateSpace | SystemData
+    follower: control.StateSpace | SystemData
     speed: float = 1.5
     thrust: float = 8.718
 
     def __post_init__(self) -> None:
-        _check_compensator("leader", self.leader)
-        _check_compensator("follower", self.follower)
+        _compensator("leader", self.leader)
+        _compensator("follower", self.follower)
         for nm in ("speed", "thrust"):
             v = getattr(self, nm)
             if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
@@ -227,9 +241,12 @@ def controllers_from_design(study_design: Any, leader: str = "leader", follower:
         if not isinstance(nm, str) or nm not in plants:
             raise ValueError(f"{role}: plant {nm!r} not in the design (have {', '.join(names)})")
         entry = plants[nm]
-        # PlantDesign.controller is the LTR compensator at the chosen rho; fall back on an
+        # PlantDesign.controller_system is the LTR compensator at the chosen rho as matrices
+        # (PlantDesign.controller builds it as a python-control system); fall back on an
         # ``ltr`` object carrying a single ``controller``.
-        K = getattr(entry, "controller", None)
+        K = getattr(entry, "controller_system", None)
+        if K is None:
+            K = getattr(entry, "controller", None)
         if K is None:
             K = getattr(getattr(entry, "ltr", None), "controller", None)
         if K is None:

@@ -4,7 +4,8 @@ For tests, benchmarks and scripts that need the platoon's compensators without r
 study (:func:`lqgltr.study.design_study` + :func:`controllers_from_design` is the normal route).
 Nothing is tuned here: the defaults are the numeric weights of ``studies/remus_platoon.yaml``
 (Bryson's rule, see that file), the plants are (3.4)/(3.7) from :func:`lqgltr.augment_follower` /
-:func:`lqgltr.augment_leader` on :func:`lqgltr.remus.paper_model`, and the compensators come from
+:func:`lqgltr.augment_leader` on :func:`lqgltr.remus.paper_system` (the matrices of
+:func:`~lqgltr.remus.paper_model`), and the compensators come from
 :func:`lqgltr.lqr` (target loop) and :func:`lqgltr.ltr` (input-side recovery with squaring-up).
 """
 
@@ -50,8 +51,8 @@ def reference_controllers(
         raise ValueError(f"rho: must be a positive number, got {rho!r}")
     out = {}
     for role, q, aug in (("leader", q_leader, augment_leader), ("follower", q_follower, augment_follower)):
-        P = aug(remus.paper_model()).plant
-        A, B = np.asarray(P.A), np.asarray(P.B)
+        P = aug(remus.paper_system()).system  # the matrices of paper_model()'s augmentation
+        A, B = P.A, P.B
         F = lqr(A, B, np.diag(q), np.diag(r)).K
         res = ltr(P, F, w0 * np.eye(A.shape[0]), np.diag(v), [float(rho)], side="input")
         out[role] = res.controllers[0]

@@ -3,7 +3,8 @@
 Two plants (MissionSpec.plant):
 
 * ``"linear"`` — the paper's model (2.1) about its operating point ``(u_o, T_o) = (1.5 m/s,
-  8.718 N)`` (:func:`lqgltr.remus.paper_model`, resolved ``B``), i.e.
+  8.718 N)`` (:func:`lqgltr.remus.paper_system`, the matrices of :func:`~lqgltr.remus.paper_model`,
+  resolved ``B``), i.e.
   ``u_dot = a_uu (u - u_o) + b_uT (T - T_o)``, ``[v_dot, r_dot] = A_vr [v, r] + b_d delta``;
 * ``"nonlinear"`` — Prestero's (2001) 3-DOF REMUS (:func:`lqgltr.remus.derivatives_kernel`,
   compiled with numba), with the coefficient set chosen by MissionSpec.coefficients.
@@ -72,8 +73,8 @@ def plant_parameters(spec: MissionSpec) -> PlantParameters:
     if not isinstance(spec, MissionSpec):
         raise ValueError(f"spec: expected MissionSpec, got {type(spec).__name__}")
     kd, kr, kt, km = spec.damping_factor, spec.rudder_factor, spec.thrust_factor, spec.mass_factor
-    sys = remus.paper_model()
-    A, B = np.asarray(sys.A), np.asarray(sys.B)
+    sys = remus.paper_system()  # the matrices of paper_model(), without python-control
+    A, B = sys.A, sys.B
     op = remus.PAPER_OPERATING_POINT
     lin = np.array(
         [
