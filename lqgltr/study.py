@@ -34,9 +34,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from lqgltr import __version__
-from lqgltr.analysis import check_lqr_guarantees, margins_table, state_feedback_loop
+from lqgltr.analysis import check_lqr_guarantees, margins_table
 from lqgltr.analysis.diskmargin import reuse_mu_searches
 from lqgltr.analysis.rho_margin import multiloop_alpha
+from lqgltr.analysis.table import state_feedback_data
 from lqgltr.config import ConfigError, PlantSpec, ResolvedPlant, StudyConfig
 from lqgltr.design._common import band_errors
 from lqgltr.design.discrete import discretize_data
@@ -411,7 +412,7 @@ def _design(d: ResolvedPlant, prefix: str = "plant", plant_fields: Mapping[str, 
     table = margins_table(plant, loops, F=F if d.side == "input" else None) if margins else None
     guarantees = None
     if margins and d.side == "input" and d.N is None and dt is None:  # with the margins tables
-        violations = check_lqr_guarantees(state_feedback_loop(plant, F), d.R)
+        violations = check_lqr_guarantees(state_feedback_data(plant, F), d.R)
         if violations:
             raise RuntimeError(
                 f"{d.name}: the LQR target loop violates its guaranteed margins ({'; '.join(violations)}); "

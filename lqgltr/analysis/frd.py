@@ -25,6 +25,7 @@ is the delay that destabilizes the loop).
 from __future__ import annotations
 
 import math
+from sys import modules as sys_modules
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -43,8 +44,10 @@ __all__ = ["frd_disk_margins", "frd_loop_margins", "frd_loopsens", "frd_response
 
 
 def is_frd(sys: Any) -> bool:
-    """True for a :class:`control.FrequencyResponseData`."""
-    return isinstance(sys, control.FrequencyResponseData)
+    """True for a :class:`control.FrequencyResponseData`, without importing python-control (an
+    object can be one only once python-control is loaded: :func:`lqgltr.lti.is_statespace`)."""
+    ctl = sys_modules.get("control")
+    return ctl is not None and isinstance(sys, ctl.FrequencyResponseData)
 
 
 def frd_response(name: str, sys: Any, omega: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, float | None]:

@@ -16,18 +16,13 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-from lqgltr._lazy import lazy_module
 from lqgltr.analysis.margins import closed_loop_poles, is_stable, sampled_loop_data, sensitivity
 from lqgltr.analysis.sigma import peak_gain
-
-if TYPE_CHECKING:
-    import control
-else:  # loaded on first use: importing it costs about a second (docs/performance.md)
-    control = lazy_module("control")
+from lqgltr.lti import SystemData
 
 __all__ = ["GuaranteedMargins", "guaranteed_margins"]
 
@@ -70,7 +65,7 @@ class GuaranteedMargins:
             return self.t_peak
         As, Bs, Cs, Ds, tdt, omega = self.t_peak
         m = Ds.shape[0]
-        pT = peak_gain(control.ss(As, Bs, -Cs, np.eye(m) - Ds, tdt), omega=omega)
+        pT = peak_gain(SystemData(As, Bs, -Cs, np.eye(m) - Ds, None if tdt == 0 else tdt), omega=omega)
         return (1.0 / pT.value if pT.value > 0 else math.inf), float(pT.frequency)
 
     @property
@@ -120,7 +115,7 @@ def guaranteed_margins(L: Any, omega: Any = None) -> GuaranteedMargins:
         return GuaranteedMargins(0.0, nan, (1.0, 1.0), 0.0, False, t_peak=(0.0, nan))
     As, Bs, Cs, Ds = sensitivity(A, B, C, D)
     tdt = 0 if dt is None else dt
-    pS = peak_gain(control.ss(As, Bs, Cs, Ds, tdt), omega=omega)
+    pS = peak_gain(SystemData(As, Bs, Cs, Ds, dt), omega=omega)  # matrices: no python-control
     bS = 1.0 / pS.value if pS.value > 0 else math.inf
     gS = (1.0 / (1.0 + bS), math.inf if bS >= 1.0 else 1.0 / (1.0 - bS))
     return GuaranteedMargins(float(bS), float(pS.frequency), gS, _pm(bS), True,

@@ -21,27 +21,25 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from lqgltr._lazy import lazy_module
 from lqgltr._validate import as_matrix, check_pd
 from lqgltr.analysis.diskmargin import disk_margins
 from lqgltr.analysis.guaranteed import guaranteed_margins
-from lqgltr.lti import same_dt, sampled_ss_data, ss_data
+from lqgltr.lti import SystemData, same_dt, sampled_ss_data, ss_data
 from lqgltr.analysis.loopsens import series_data
 from lqgltr.analysis.margins import loop_margins, sensitivity
 from lqgltr.analysis.sigma import peak_gain
 from lqgltr.design.riccati import LQRResult
 from lqgltr.errors import InputError
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # annotations only: importing it costs about a second (docs/performance.md)
     import control
-else:  # loaded on first use: importing it costs about a second (docs/performance.md)
-    control = lazy_module("control")
 
 __all__ = [
     "MarginsRow",
     "MarginsTable",
     "check_lqr_guarantees",
     "margins_table",
+    "state_feedback_data",
     "state_feedback_loop",
 ]
 
@@ -129,6 +127,11 @@ class MarginsTable:
 
 
 def state_feedback_loop(P: Any, F: Any) -> control.StateSpace:
+    """:func:`state_feedback_data` as a :class:`control.StateSpace`."""
+    return state_feedback_data(P, F).ss()
+
+
+def state_feedback_data(P: Any, F: Any) -> SystemData:
     """LQR loop broken at the plant input, ``L(s) = F (sI - A)^{-1} B`` (``u = -F x``); for a
     discrete plant ``L(z) = F (zI - A)^{-1} B`` with the plant's ``dt``.
 
@@ -139,6 +142,12 @@ def state_feedback_loop(P: Any, F: Any) -> control.StateSpace:
     F : array_like, shape (m, n), or LQRResult
         State-feedback gain; an :class:`~lqgltr.design.riccati.LQRResult` must have been
         designed in the plant's time domain (same ``dt``).
+
+    Returns
+    -------
+    lqgltr.lti.SystemData
+        ``(A, B, F, 0)`` with the plant's ``dt`` (:func:`state_feedback_loop`: the same loop as
+        a python-control system); the margins table reads it without python-control.
     """
     A, B, _, _, dt = sampled_ss_data("P", P)
     n, m = B.shape
@@ -146,8 +155,7 @@ def state_feedback_loop(P: Any, F: Any) -> control.StateSpace:
         if F.dt != dt:
             raise InputError("F", f"is an LQRResult with dt={F.dt} but the plant has dt={dt}")
         F = F.K
-    Fm = as_matrix("F", F, (m, n))
-    return control.ss(A, B, Fm, np.zeros((m, m)), 0 if dt is None else dt)
+    return SystemData(A, B, as_matrix("F", F, (m, n)), np.zeros((m, m)), dt)
 
 
 def _labels(sys: Any, attr: str, k: int, prefix: str) -> list[str]:
@@ -257,7 +265,6 @@ def margins_table(
         raise ValueError(f"sides: must be a non-empty subset of {SIDES}, got {sides!r}")
     *Pd, dt = sampled_ss_data("P", P)
     p, m = Pd[3].shape
-    tdt = 0 if dt is None else dt
     in_lab = _labels(P, "input_labels", m, "u")
     out_lab = _labels(P, "output_labels", p, "y")
     rows: list[MarginsRow] = []
@@ -270,7 +277,7 @@ def margins_table(
                     f"F: needed for the state-feedback loop {name!r} (controller None)"
                 )
             if "input" in sides:
-                rows += _rows(name, "input", state_feedback_loop(P, F), in_lab, skew, omega)
+                rows += _rows(name, "input", state_feedback_data(P, F), in_lab, skew, omega)
             continue
         *Kd, dtK = sampled_ss_data(f"controllers[{name!r}]", K)
         same_dt(f"controllers[{name!r}]", dtK, "P", dt)
@@ -280,10 +287,10 @@ def margins_table(
                 f"got {Kd[3].shape[0]}x{Kd[3].shape[1]}"
             )
         if "input" in sides:
-            Li = control.ss(*series_data(Pd, Kd), tdt)
+            Li = SystemData(*series_data(Pd, Kd), dt)  # the loops as matrices: no python-control
             rows += _rows(name, "input", Li, in_lab, skew, omega)
         if "output" in sides:
-            Lo = control.ss(*series_data(Kd, Pd), tdt)
+            Lo = SystemData(*series_data(Kd, Pd), dt)
             rows += _rows(name, "output", Lo, out_lab, skew, omega)
     return MarginsTable(tuple(rows), float(skew))
 
@@ -314,7 +321,7 @@ def check_lqr_guarantees(L: Any, *args: Any, tol: float = 1e-6) -> tuple[str, ..
         (Safonov & Athans 1977; Anderson & Moore, *Optimal Control*, 1990, sec. 5.4).
     """
     if args and isinstance(args[0], LQRResult):
-        L, args = state_feedback_loop(L, args[0]), args[1:]
+        L, args = state_feedback_data(L, args[0]), args[1:]
     if not args or len(args) > 2:
         raise TypeError("check_lqr_guarantees(L, R[, tol]) or check_lqr_guarantees(P, LQRResult, R[, tol])")
     R = args[0]
