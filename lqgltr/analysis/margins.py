@@ -24,12 +24,16 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq
 
+from lqgltr._lazy import lazy_module
 from lqgltr.analysis.frd import frd_loop_margins, is_frd
 from lqgltr.lti import FreqResponse, from_tustin_frequency, is_stable_set, sampled_ss_data, tustin_equivalent
 from lqgltr.analysis.sigma import hamiltonian_frequencies, invariant_zeros, system_grid
 from lqgltr.errors import InputError
+
+#: scipy.optimize is loaded by the first search that needs it: importing it costs 0.2 s, and
+#: ``lqgltr simulate`` designs without one (docs/performance.md).
+optimize = lazy_module("scipy.optimize")
 
 __all__ = [
     "LoopMargin",
@@ -197,7 +201,7 @@ def _roots(f: Any, w: np.ndarray, vals: np.ndarray) -> list[float]:
         if vals[j + 1] == 0.0:
             continue
         try:
-            out.append(float(brentq(f, a, b, xtol=1e-14 * max(b, 1e-300), rtol=1e-15, maxiter=200)))
+            out.append(float(optimize.brentq(f, a, b, xtol=1e-14 * max(b, 1e-300), rtol=1e-15, maxiter=200)))
         except (ValueError, RuntimeError):
             continue
     return out

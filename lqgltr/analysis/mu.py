@@ -19,7 +19,6 @@ import math
 from typing import Any
 
 import numpy as np
-from scipy.optimize import minimize
 
 from lqgltr.errors import InputError
 
@@ -312,6 +311,9 @@ def _mu_upper_point(
     x0 = lb[0, 1:] - lb[0, 0]
     if not polish:
         return float(sb[0]), lb[0]
+    # loaded here: importing scipy.optimize costs 0.2 s (docs/performance.md)
+    from scipy.optimize import minimize
+
     res = minimize(
         f,
         x0,
@@ -351,6 +353,9 @@ def _mu_lower_point(M: np.ndarray, logd: np.ndarray, upper: float | None = None)
     for x in starts:
         if best >= target:
             break
+        # loaded here, if ever: importing scipy.optimize costs 0.2 s (docs/performance.md)
+        from scipy.optimize import minimize
+
         res = minimize(
             negrho,
             x,

@@ -19,8 +19,8 @@ from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
-from scipy.optimize import minimize_scalar
 
+from lqgltr._lazy import lazy_module
 from lqgltr.lti import (
     FreqResponse,
     default_grid,
@@ -35,6 +35,10 @@ from lqgltr.lti import (
 from lqgltr._validate import frequencies
 from lqgltr.analysis.frd import frd_response, is_frd
 from lqgltr.errors import InputError
+
+#: scipy.optimize is loaded by the first search that needs it: importing it costs 0.2 s, and
+#: ``lqgltr simulate`` designs without one (docs/performance.md).
+optimize = lazy_module("scipy.optimize")
 
 __all__ = ["SIGMA_KINDS", "PeakGain", "peak_gain", "sigma"]
 
@@ -287,7 +291,7 @@ def _peak(
     if 0 < i < w.size - 1 and glb > d_norm:
         # polish the grid peak between its neighbours first: the Hamiltonian test at
         # (1 + 2 rtol) glb then usually certifies it with one eigenvalue problem
-        res = minimize_scalar(
+        res = optimize.minimize_scalar(
             lambda x: -_smax(F, np.array([x]))[0],
             bounds=(float(w[i - 1]), float(w[i + 1])),
             method="bounded",
@@ -312,7 +316,7 @@ def _peak(
         glb, wpk = float(gm[j]), float(mids[j])
     if np.isfinite(wpk) and wpk > 0:
         lo, hi = wpk * (1 - 1e-3), wpk * (1 + 1e-3)
-        res = minimize_scalar(
+        res = optimize.minimize_scalar(
             lambda x: -_smax(F, np.array([x]))[0],
             bounds=(lo, hi),
             method="bounded",
