@@ -2,17 +2,31 @@
 
 Importing python-control costs about a second of CPU in every process (it loads scipy.signal and
 matplotlib.pyplot), so reading a study and importing the design, analysis and mission layers must
-not load it (issue 23; ``docs/performance.md``). Each case runs in a fresh interpreter
-(:func:`test_layers._loaded`).
+not load it (issue 23; ``docs/performance.md``). Neither do running ``lqgltr simulate`` and
+designing the paper's study: the design layer computes on :class:`lqgltr.lti.SystemData` and a
+design builds its python-control systems (``PlantDesign.plant``, ``.controller``) only when a
+user reads them. Each case runs in a fresh interpreter (:func:`test_layers._loaded`).
+
+What still loads python-control, and why: the ``library:`` plants of the other shipped studies
+are python-control systems (``lqgltr.library``), and ``lqgltr design`` / ``lqgltr report`` run
+the robust analysis, whose uncertain systems are python-control interconnections
+(``lqgltr.uncertain``).
 """
 
 from __future__ import annotations
 
+import json
+
+import numpy as np
 import pytest
-from test_layers import STUDIES, _loaded
+from test_layers import STUDIES, _cli, _loaded
 
 #: Loaded by python-control's import; what these paths must not pay for.
 HEAVY = ("control", "scipy.signal", "matplotlib")
+#: Not needed by ``simulate`` either: no search of the design runs scipy.optimize (0.2 s of
+#: import), and scipy.stats comes only with scipy.signal.
+SIMULATE_FREE = (*HEAVY, "scipy.optimize", "scipy.stats")
+PAPER = str(STUDIES / "remus_platoon.yaml")
 
 
 @pytest.mark.parametrize("study", ["remus_platoon"])
@@ -49,3 +63,51 @@ def test_the_registered_remus_models_equal_the_python_control_route(name, augmen
     for k in "ABCD":
         np.testing.assert_array_equal(getattr(got, k), getattr(ref, k))
     assert got.labels == ref.labels
+
+
+def test_simulate_loads_no_python_control_scipy_signal_optimize_or_matplotlib(tmp_path):
+    """``lqgltr simulate`` of the paper's study, start to end: the designs (with the disk-margin
+    choice of rho), the twelve missions and the files, without any of them."""
+    body = _cli(["simulate", PAPER, "--out", str(tmp_path / "sim")])
+    assert _loaded(body, SIMULATE_FREE, cwd=tmp_path) == []
+    assert json.loads((tmp_path / "sim" / "results.json").read_text())["study"] == "remus_platoon"
+    assert (tmp_path / "sim" / "trajectories.npz").is_file()
+
+
+@pytest.mark.parametrize("margins", [False, True])
+def test_designing_the_paper_study_loads_no_python_control(margins):
+    """``design_study`` with and without the margins tables (disk, classical and guaranteed
+    margins read the loops as matrices)."""
+    body = ("import lqgltr.config, lqgltr.study\n"
+            f"d = lqgltr.study.design_study(lqgltr.config.load_study({PAPER!r}), margins={margins})\n"
+            "assert (d.plants[0].margins is not None) == " + str(margins))
+    assert _loaded(body, HEAVY) == []
+
+
+def test_reading_a_designs_systems_builds_them():
+    """Not blind, and the public API unchanged: the plant and the compensator of a design are
+    python-control systems when read, and their matrices are the design's arrays."""
+    body = ("import lqgltr.config, lqgltr.study\n"
+            f"pd = lqgltr.study.design_study(lqgltr.config.load_study({PAPER!r}), margins=False).plants[0]\n"
+            "assert type(pd.plant).__name__ == 'StateSpace' and type(pd.controller).__name__ == 'StateSpace'")
+    assert _loaded(body, HEAVY) == ["control", "matplotlib", "scipy.signal"]
+
+
+def test_a_designs_systems_equal_its_matrices():
+    """``PlantDesign.plant`` / ``.controller`` (python-control, built on first read) carry the
+    matrices, sample time and signal names of ``.system`` / ``.controller_system`` (what the
+    design and the mission compute with), for the discrete paper study and a continuous one."""
+    from lqgltr.config import load_study
+    from lqgltr.study import design_study
+
+    for study in ("remus_platoon", "inverted_pendulum"):
+        for pd in design_study(load_study(STUDIES / f"{study}.yaml"), margins=False).plants:
+            for ss, data in ((pd.plant, pd.system), (pd.controller, pd.controller_system)):
+                for k in "ABCD":
+                    np.testing.assert_array_equal(np.asarray(getattr(ss, k)), getattr(data, k))
+                assert (None if ss.dt in (0, None) else ss.dt) == data.dt == pd.dt
+                assert tuple(ss.input_labels) == data.input_labels
+                assert tuple(ss.output_labels) == data.output_labels
+            assert tuple(pd.plant.state_labels) == pd.system.state_labels
+            assert pd.controller is pd.ltr.controllers[pd.choice.index]
+            assert pd.plant is pd.plant  # built once
