@@ -72,3 +72,38 @@ def test_leader_integral_antiwindup(ctl):
     assert np.mean(on["thrust"][:, 0] >= 20.0 - 1e-9) > 0.9
     assert np.abs(on["e_x"][:, 0]).max() < 4.0
     assert np.abs(off["e_x"][:, 0]).max() > 3 * np.abs(on["e_x"][:, 0]).max()
+
+
+def test_a_compensator_as_system_data_is_the_statespace_one(ctl):
+    """The design hands its compensators over as matrices (``PlantDesign.controller_system``, no
+    python-control system built): the sampled compensator is the same, bit for bit, continuous
+    or already discrete, and a bad one is refused with the same message."""
+    from lqgltr.lti import SystemData
+
+    for K in (ctl.leader, ctl.follower, control.c2d(ctl.follower, 0.1, "zoh")):
+        dt = None if K.dt in (0, None) else float(K.dt)
+        data = SystemData(*(np.asarray(M, dtype=float) for M in (K.A, K.B, K.C, K.D)), dt)
+        a, b = discretize_compensator(K, 0.1), discretize_compensator(data, 0.1)
+        for f in ("Ad", "Bd", "Md", "Cd", "Dd", "dt"):
+            np.testing.assert_array_equal(getattr(a, f), getattr(b, f))
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (ctl.leader.A, ctl.leader.B, ctl.leader.C, ctl.leader.D))
+    with pytest.raises(ValueError, match="^follower: must take"):
+        MissionControllers(leader=SystemData(A, B, C, D, None), follower=SystemData(A, B[:, :2], C, D[:, :2], None))
+    with pytest.raises(ValueError, match="^leader: discrete compensator has dt=0.2 s"):
+        discretize_compensator(SystemData(A, B, C, D, 0.2), 0.1, name="leader")
+    with pytest.raises(ValueError, match="^leader: expected a control.StateSpace compensator, got tuple"):
+        discretize_compensator((A, B, C, D), 0.1, name="leader")
+
+
+def test_controllers_from_a_study_design_are_its_matrices():
+    """``controllers_from_design`` of a study's design takes ``controller_system`` (matrices)."""
+    from pathlib import Path
+
+    from lqgltr.config import load_study
+    from lqgltr.lti import SystemData
+    from lqgltr.study import design_study
+
+    design = design_study(load_study(Path(__file__).parent.parent / "studies" / "remus_platoon.yaml"), margins=False)
+    got = controllers_from_design(design)
+    assert isinstance(got.leader, SystemData) and got.leader.dt == 0.1
+    np.testing.assert_array_equal(got.follower.A, design.plant("follower").controller.A)
