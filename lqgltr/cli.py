@@ -379,7 +379,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
                                         margins=False)  # margins tables unused
     spec = cfg.mission_spec()
     seed = cfg.seed if args.seed is None else args.seed
-    controllers = mission.controllers_from_design(design, leader=spec.leader_plant, follower=spec.follower_plant)
+    controllers = mission.controllers_from_design(design, leader=spec.leader_plant, follower=spec.follower_plant,
+                                                  as_data=True)  # matrices: no python-control system built
     both = mission.run_table1_both(spec, controllers, seed)  # study plant + the other plant, same seeds
     result = both.study
     data = result.to_json_dict()

@@ -166,7 +166,7 @@ class PlantDesign:
         when first read; :attr:`controller_system` gives its matrices)."""
         return self.ltr.controllers[self.choice.index]
 
-    @property
+    @cached_property
     def controller_system(self) -> SystemData:
         """:attr:`controller` as a :class:`lqgltr.lti.SystemData` (its matrices, sample time and
         signal names) without building the python-control system: what the mission runs."""

@@ -95,8 +95,9 @@ def test_a_compensator_as_system_data_is_the_statespace_one(ctl):
         discretize_compensator((A, B, C, D), 0.1, name="leader")
 
 
-def test_controllers_from_a_study_design_are_its_matrices():
-    """``controllers_from_design`` of a study's design takes ``controller_system`` (matrices)."""
+def test_controllers_from_a_study_design_as_matrices_or_systems():
+    """``controllers_from_design(..., as_data=True)`` takes ``controller_system`` (matrices, what
+    ``lqgltr simulate`` runs); by default ``controller`` (python-control), the same numbers."""
     from pathlib import Path
 
     from lqgltr.config import load_study
@@ -104,6 +105,13 @@ def test_controllers_from_a_study_design_are_its_matrices():
     from lqgltr.study import design_study
 
     design = design_study(load_study(Path(__file__).parent.parent / "studies" / "remus_platoon.yaml"), margins=False)
-    got = controllers_from_design(design)
+    got = controllers_from_design(design, as_data=True)
     assert isinstance(got.leader, SystemData) and got.leader.dt == 0.1
-    np.testing.assert_array_equal(got.follower.A, design.plant("follower").controller.A)
+    assert got.leader is design.plant("leader").controller_system
+    ref = controllers_from_design(design)
+    assert isinstance(ref.follower, control.StateSpace) and ref.follower is design.plant("follower").controller
+    for role in ("leader", "follower"):
+        a = discretize_compensator(getattr(got, role), 0.1)
+        b = discretize_compensator(getattr(ref, role), 0.1)
+        for f in ("Ad", "Bd", "Md", "Cd", "Dd"):
+            np.testing.assert_array_equal(getattr(a, f), getattr(b, f))

@@ -215,16 +215,22 @@ class MissionControllers:
                 raise InputError(nm, f"must be a positive number, got {v!r}")
 
 
-def controllers_from_design(study_design: Any, leader: str = "leader", follower: str = "follower") -> MissionControllers:
+def controllers_from_design(study_design: Any, leader: str = "leader", follower: str = "follower", *,
+                            as_data: bool = False) -> MissionControllers:
     """Take the LTR compensators of two plants of a study design (``lqgltr.study``).
 
     Parameters
     ----------
     study_design : StudyDesign
         Result of :func:`lqgltr.study.design_study`; ``study_design.plants[name].controller``
-        (the LTR compensator at the chosen ``rho``) is the continuous compensator of plant ``name``.
+        (the LTR compensator at the chosen ``rho``) is the compensator of plant ``name``.
     leader, follower : str
         Plant names (MissionSpec.leader_plant / follower_plant).
+    as_data : bool
+        ``True``: the compensators as :class:`lqgltr.lti.SystemData`
+        (``PlantDesign.controller_system``: the same matrices, period and signal names), so no
+        python-control system is built (``lqgltr simulate``; the missions read either).
+        ``False`` (default): ``PlantDesign.controller``, a :class:`control.StateSpace`.
 
     Returns
     -------
@@ -241,10 +247,9 @@ def controllers_from_design(study_design: Any, leader: str = "leader", follower:
         if not isinstance(nm, str) or nm not in plants:
             raise ValueError(f"{role}: plant {nm!r} not in the design (have {', '.join(names)})")
         entry = plants[nm]
-        # PlantDesign.controller_system is the LTR compensator at the chosen rho as matrices
-        # (PlantDesign.controller builds it as a python-control system); fall back on an
-        # ``ltr`` object carrying a single ``controller``.
-        K = getattr(entry, "controller_system", None)
+        # PlantDesign.controller is the LTR compensator at the chosen rho (controller_system:
+        # its matrices); fall back on an ``ltr`` object carrying a single ``controller``.
+        K = getattr(entry, "controller_system", None) if as_data else None
         if K is None:
             K = getattr(entry, "controller", None)
         if K is None:
