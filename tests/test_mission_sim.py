@@ -130,3 +130,24 @@ def test_spec_overrides_validated_with_field_names(ctl, spec):
         run_mission(spec.model_copy(update={"dt": 0.03}), ctl, "single", False, 0)
     with pytest.raises(ValueError, match=r"^spec\.coefficient_factors: only"):
         run_mission(spec.model_copy(update={"coefficient_factors": {"n_uudr": 0.9}}), ctl, "single", False, 0)
+
+
+def test_table1_missions_do_not_depend_on_the_threads(monkeypatch):
+    """``run_table1`` runs its six missions on kernel threads: one thread or two, the same
+    numbers and trajectories, bit for bit."""
+    import json
+
+    from lqgltr.mission import MissionSpec, run_table1
+    from lqgltr.mission.reference import reference_controllers
+
+    spec, ctl = MissionSpec(field_length=60.0, field_width=90.0, mine_count=2), reference_controllers()
+    out = {}
+    for n in ("1", "2"):
+        monkeypatch.setenv("NUMBA_NUM_THREADS", n)
+        out[n] = run_table1(spec, ctl, 7)
+    text = {n: json.dumps(r.to_json_dict(), sort_keys=True) for n, r in out.items()}  # NaN != NaN
+    assert text["1"] == text["2"]
+    a, b = out["1"].trajectories, out["2"].trajectories
+    assert sorted(a) == sorted(b)
+    for k in a:
+        np.testing.assert_array_equal(a[k], b[k])

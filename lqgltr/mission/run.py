@@ -9,6 +9,7 @@ detections) from ``seeds[i]`` only, so results do not depend on how a batch is c
 from __future__ import annotations
 
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -19,7 +20,7 @@ from lqgltr.mission.config import MissionSpec
 from lqgltr.mission.controller import MissionControllers
 from lqgltr.mission.guidance import SCENARIOS
 from lqgltr.mission.setup import check_inputs
-from lqgltr.mission.simulate import turning_radius
+from lqgltr.mission.simulate import kernel_threads, turning_radius
 from lqgltr.remus import paper_values
 
 __all__ = ["BatchResult", "MissionResult", "Table1Result", "run_batch", "run_mission", "run_table1", "turning_radius"]
@@ -127,7 +128,10 @@ def run_mission(spec: MissionSpec, controllers: MissionControllers, scenario: st
 
 
 def run_table1(spec: MissionSpec, controllers: MissionControllers, seed: int | np.random.SeedSequence) -> Table1Result:
-    """The six Table 1 missions; mission ``k`` uses ``SeedSequence(seed).spawn(6)[k]``."""
+    """The six Table 1 missions; mission ``k`` uses ``SeedSequence(seed).spawn(6)[k]``.
+
+    The missions share nothing, so they run on :func:`~lqgltr.mission.simulate.kernel_threads`
+    threads (the kernel releases the GIL): the numbers do not depend on the threads."""
     spec = check_inputs(spec, controllers, "single", False)
     if isinstance(seed, np.random.SeedSequence):
         root = seed
@@ -138,10 +142,15 @@ def run_table1(spec: MissionSpec, controllers: MissionControllers, seed: int | n
     kids = root.spawn(6)
     racc = spec.acceptance_radius if spec.acceptance_radius is not None else turning_radius(spec, controllers)
     spec_r = spec.model_copy(update={"acceptance_radius": racc})
-    rows = []
-    k = 0
-    for cur in (False, True):
-        for sc in SCENARIOS:
-            rows.append(run_mission(spec_r, controllers, sc, cur, kids[k]))
-            k += 1
+    cases = [(sc, cur) for cur in (False, True) for sc in SCENARIOS]
+
+    def one(k: int) -> MissionResult:
+        return run_mission(spec_r, controllers, cases[k][0], cases[k][1], kids[k])
+
+    nt = kernel_threads(len(cases))
+    if nt == 1:
+        rows = [one(k) for k in range(len(cases))]
+    else:
+        with ThreadPoolExecutor(nt) as pool:
+            rows = list(pool.map(one, range(len(cases))))
     return Table1Result(rows=tuple(rows), acceptance_radius=float(racc))
