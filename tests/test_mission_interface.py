@@ -184,7 +184,10 @@ def test_unwritable_numba_cache_falls_back_with_one_warning(tmp_path):
     shared.chmod(0o777)
     res = _run_quiet(code, env)
     lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
-    assert res.returncode == 0 and len(lines) == 1 and str(shared) not in lines[0] and "lqgltr-numba-" in lines[0]
+    assert res.returncode == 0 and len(lines) == 1 and "lqgltr-numba-" in lines[0]
+    # the directory the warning names (its last word) is not the shared one; a substring test
+    # would fail when mkdtemp's random suffix starts with the uid's digits
+    assert lines[0].rsplit(" ", 1)[-1] != str(shared)
 
 
 def test_spatial_current_gives_each_vehicle_its_own_current(ctl):
