@@ -376,7 +376,10 @@ def mu_bounds(M: Any) -> tuple[float, float]:
         ``max_Q rho(QM) <= mu(M) <= min_D sigma_max(D M D^-1)`` (Doyle 1982; Packard & Doyle
         1993). Equal for ``m <= 3``.
     """
-    Mc = np.asarray(M, dtype=complex)
+    try:
+        Mc = np.asarray(M, dtype=complex)
+    except (TypeError, ValueError):
+        raise InputError("M", f"must be a numeric square matrix, got {type(M).__name__}") from None
     if Mc.ndim != 2 or Mc.shape[0] != Mc.shape[1] or Mc.shape[0] == 0:
         raise InputError("M", f"must be a non-empty square matrix, got shape {Mc.shape}")
     if not np.all(np.isfinite(Mc)):

@@ -35,7 +35,7 @@ from lqgltr.analysis.robust import RobStabResult, robstab
 from lqgltr.analysis.robust_mu import Structure, balanced_upper, freq_grid, mu_upper_scaled, round_out
 from lqgltr.analysis.robust_search import Pieces, pieces
 from lqgltr.errors import InputError
-from lqgltr.uncertain.systems import USS, as_uss, feedback
+from lqgltr.uncertain.systems import USS, as_system, as_uss, feedback
 
 __all__ = ["WCDiskMargin", "WCDiskMargins", "WCDiskMarginsIO", "wcdiskmargin"]
 
@@ -187,6 +187,8 @@ def _witness_alpha(P: Pieces, d: np.ndarray, w: np.ndarray, chans: list[int]) ->
 def _search(P: Pieces, w: np.ndarray, chans: list[int]) -> np.ndarray:
     """Box point minimizing the grid disk margin: vertices and centre, then Nelder-Mead."""
     m = len(P.names)
+    if m == 0:  # a certain plant: the worst case is the nominal
+        return np.zeros(0)
     if m <= 6:
         starts = [np.array(v) for v in np.array(np.meshgrid(*[[-1.0, 1.0]] * m, indexing="ij")).reshape(m, -1).T]
     else:
@@ -287,7 +289,11 @@ def wcdiskmargin(P_unc: Any, K: Any, *, side: str = "both", skew: float = 0.0, o
             raise InputError(name, f"must be True or False, got {flag!r}")
     if stability is not None and not isinstance(stability, RobStabResult):
         raise InputError("stability", f"expected a RobStabResult (lqgltr.robstab), got {type(stability).__name__}")
-    Pu = as_uss(P_unc, "P_unc")
+    Pu = as_system(P_unc, "P_unc")
+    Ku = as_uss(K, "K", Pu.dt)
+    if (Ku.noutputs, Ku.ninputs) != (Pu.ninputs, Pu.noutputs) and (Ku.noutputs, Ku.ninputs) != (1, 1):
+        raise InputError("K", f"must have {Pu.ninputs} outputs and {Pu.noutputs} inputs (P_unc's inputs "
+                              f"and outputs), got {Ku.noutputs} and {Ku.ninputs}")
     kw = {"loop_at_a_time": loop_at_a_time, "rs": stability, "screening": screening}
     inp = _side(Pu, K, "input", float(skew), omega, **kw) if side in ("both", "input") else None
     out = _side(Pu, K, "output", float(skew), omega, **kw) if side in ("both", "output") else None

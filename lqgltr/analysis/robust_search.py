@@ -24,7 +24,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from lqgltr.uncertain.lft import expand
-from lqgltr.uncertain.systems import USS, as_uss
+from lqgltr.uncertain.systems import USS, as_system
 
 __all__ = ["Pieces", "pieces", "worst_direction"]
 
@@ -135,9 +135,9 @@ class Pieces:
 
 
 def pieces(usys: Any, name: str = "usys") -> Pieces:
-    """Split an uncertain system's LFT (a certain system gives ``q = 0``)."""
-    if not isinstance(usys, USS):
-        usys = as_uss(usys, name)  # a python-control system or a static gain; else InputError
+    """Split an uncertain system's LFT (a certain system gives ``q = 0``); anything but a USS or
+    a python-control system with states raises :class:`~lqgltr.errors.InputError` naming ``name``."""
+    usys = as_system(usys, name)
     H, blocks = usys.lft
     q = sum(r for _, r in blocks)
     A, B, C, D = (np.asarray(X, dtype=float) for X in (H.A, H.B, H.C, H.D))

@@ -26,7 +26,7 @@ from lqgltr.errors import InputError
 from lqgltr.uncertain.matrices import UMatrix, as_umatrix, normalized, umat
 from lqgltr.uncertain import lft as _lft
 
-__all__ = ["USS", "as_uss", "feedback", "lft", "usample", "uss", "usubs"]
+__all__ = ["USS", "as_system", "as_uss", "feedback", "lft", "usample", "uss", "usubs"]
 
 
 class USS:
@@ -214,6 +214,26 @@ def as_uss(x: Any, name: str, dt: float | None = None) -> USS:
     return USS(as_umatrix(x, name), 0, dt)
 
 
+def as_system(x: Any, name: str) -> USS:
+    """A USS from a USS or a python-control system with at least one state: the argument of an
+    analysis over time or frequency. A number, an array, an uncertain matrix or anything else
+    raises :class:`InputError` naming ``name``."""
+    if not isinstance(x, (USS, control.StateSpace, control.TransferFunction)):
+        raise InputError(name, "must be an uncertain system (lqgltr.uss) or a python-control system, "
+                               f"got {type(x).__name__}")
+    g = as_uss(x, name)
+    if g.nstates == 0:
+        raise InputError(name, "is a static gain (no states): there is no dynamics to analyse")
+    return g
+
+
+def _certain_part(x: Any, name: str) -> None:
+    """Check one certain part of :func:`feedback` (a python-control system, a number or a real
+    matrix), so that python-control is never handed a string or an object it rejects."""
+    if not isinstance(x, (control.StateSpace, control.TransferFunction)):
+        as_umatrix(x, name)  # raises InputError naming ``name``
+
+
 def _dt(a: USS, b: USS) -> float | None:
     """Common sampling period; a static gain (no state) fits any."""
     if a.nstates == 0:
@@ -299,6 +319,8 @@ def feedback(sys1: Any, sys2: Any = 1, sign: int = -1) -> Any:
     if sign not in (-1, 1) or isinstance(sign, bool):
         raise InputError("sign", f"must be -1 or 1, got {sign!r}")
     if not isinstance(sys1, (USS, UMatrix)) and not isinstance(sys2, (USS, UMatrix)):
+        _certain_part(sys1, "sys1")
+        _certain_part(sys2, "sys2")
         return control.feedback(sys1, sys2, sign=sign)
     g1 = as_uss(sys1, "sys1", getattr(sys2, "dt", None) or None)
     g2 = _scalar_promote(as_uss(sys2, "sys2", g1.dt), g1.noutputs)
