@@ -219,7 +219,11 @@ def robstab(usys: Any, *, omega: Any = None, screening: bool = True) -> RobStabR
     w = np.unique(np.concatenate([w0, extra]))
     npeaks = 2 if P.q <= 8 else 1
     if screening:
-        mu, known = screen(f(w), s, floor, scalings=[S for _, S in seeds if S is not None])
+        # the witness frequencies' values are those of the seeds, AB13MD is not run there again
+        # (a seed below the floor would be recomputed against it, and may then come out as the
+        # plain matrix's bound: left to the screen)
+        at = {int(np.searchsorted(w, x)): v for x, (v, _) in zip(extra, seeds) if v >= floor}
+        mu, known = screen(f(w), s, floor, scalings=[S for _, S in seeds if S is not None], known_values=at)
         w, mu, known = refine_screened(f, s, w, mu, lambda G: G, P.dt, known, npeaks=npeaks)
         if math.isfinite(t_star) and max(float(mu.max()), mu_inf) * t_star > 1.0 + POLISH_GAP:
             mu = _polished(f, s, P, w, mu, known)

@@ -26,7 +26,7 @@ frequency, :mod:`lqgltr.analysis.robust_dg`) already puts the point below the pe
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -190,7 +190,8 @@ def screened_upper(stack: np.ndarray, s: Structure, floor: float = 0.0,
 
 
 def screen(stack: np.ndarray, s: Structure, floor: float = 0.0, budget: int | None = None,
-           scalings: Sequence[Scaling] = (), borrow: bool = True) -> tuple[np.ndarray, list[Scaling]]:
+           scalings: Sequence[Scaling] = (), borrow: bool = True,
+           known_values: Mapping[int, float] | None = None) -> tuple[np.ndarray, list[Scaling]]:
     """Upper bounds of every matrix of a stack whose maximum equals that of the AB13MD curve.
 
     Every point starts at a valid vectorized bound: with ``borrow`` :func:`balanced_upper` and the
@@ -202,7 +203,9 @@ def screen(stack: np.ndarray, s: Structure, floor: float = 0.0, budget: int | No
     hold the peak (its true mu is below its bound), so the maximum of the result is the maximum
     of the AB13MD curve (without ``borrow``: the same algorithm on the optimized complex-mu bound
     :func:`cheap_upper` alone, the reference path). At most ``budget`` AB13MD runs; points left keep their valid, possibly
-    conservative, bound. Returns ``(bounds, scalings)`` (the given ones and the new ones).
+    conservative, bound. ``known_values``: index -> the :func:`mu_upper_scaled` value already
+    computed for that matrix (its scaling among ``scalings``), taken as is instead of running
+    AB13MD there again. Returns ``(bounds, scalings)`` (the given ones and the new ones).
     """
     res = balanced_upper(stack, s) if borrow else cheap_upper(stack, s)
     k = res.size
@@ -213,6 +216,10 @@ def screen(stack: np.ndarray, s: Structure, floor: float = 0.0, budget: int | No
     budget = ab13md_budget(s.size) if budget is None else budget
     best = floor
     done = np.zeros(k, dtype=bool)
+    for i, v in (known_values or {}).items():
+        res[i] = min(res[i], v)
+        done[i] = True
+        best = max(best, res[i])
     while budget > 0:
         cand = np.where(~done & (res > best), res, -math.inf)
         i = int(np.argmax(cand)) if k else 0

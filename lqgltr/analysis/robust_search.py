@@ -149,16 +149,31 @@ def pieces(usys: Any, name: str = "usys") -> Pieces:
                   names, rows, usys.dt, usys)
 
 
-def crossing(P: Pieces, d: np.ndarray, t_max: float, samples: int = 24, rtol: float = T_RTOL) -> float:
-    """Smallest ``t`` in ``(0, t_max]`` with ``A(t d)`` on or beyond the boundary (``inf`` if none
-    on the samples), the bracket then shrunk by batched 8-point sections to relative ``rtol``."""
+#: Most matrix entries (matrices x states^2) of one batched scan of :func:`first_hits`.
+SCAN_ENTRIES = 2_000_000
+
+
+def first_hits(P: Pieces, ds: np.ndarray, t_max: float, samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """The sampled scan of :func:`crossing` for every direction of a stack ``(k, names)`` at once:
+    ``ts = t_max (1..samples) / samples`` and per direction the index of the first ``ts`` at or
+    beyond the boundary (``samples`` where none is). Batched in chunks of :data:`SCAN_ENTRIES`;
+    every matrix is evaluated as :func:`crossing` evaluates it (same rows, same arithmetic)."""
     ts = t_max * np.arange(1, samples + 1) / samples
-    a = P.abscissas(ts[:, None] * d[None, :])
-    hit = np.flatnonzero(a >= 0.0)
-    if hit.size == 0:
-        return math.inf
-    i = int(hit[0])
-    lo, hi = (float(ts[i - 1]) if i else 0.0), float(ts[i])
+    ds = np.atleast_2d(np.asarray(ds, dtype=float))
+    per = max(1, SCAN_ENTRIES // max(1, samples * max(P.A.shape[0], P.q) ** 2))
+    first = np.full(ds.shape[0], samples, dtype=int)
+    for i0 in range(0, ds.shape[0], per):
+        chunk = ds[i0:i0 + per]
+        a = P.abscissas((ts[None, :, None] * chunk[:, None, :]).reshape(-1, ds.shape[1]))
+        hit = a.reshape(chunk.shape[0], samples) >= 0.0
+        first[i0:i0 + per] = np.where(hit.any(axis=1), np.argmax(hit, axis=1), samples)
+    return ts, first
+
+
+def bisect_crossing(P: Pieces, d: np.ndarray, lo: float, hi: float, rtol: float = T_RTOL) -> float:
+    """The bracket ``(lo, hi]`` of a boundary crossing along ``d`` (``A(lo d)`` inside, ``A(hi d)``
+    on or beyond) shrunk by batched 8-point sections (the first point beyond each time) to relative
+    width ``rtol``; returns the upper end."""
     while hi - lo > rtol * hi:
         tt = lo + (hi - lo) * np.arange(1, 9) / 9.0
         a = P.abscissas(tt[:, None] * d[None, :])
@@ -169,6 +184,40 @@ def crossing(P: Pieces, d: np.ndarray, t_max: float, samples: int = 24, rtol: fl
         else:
             lo = float(tt[-1])
     return hi
+
+
+def crossing(P: Pieces, d: np.ndarray, t_max: float, samples: int = 24, rtol: float = T_RTOL) -> float:
+    """Smallest ``t`` in ``(0, t_max]`` with ``A(t d)`` on or beyond the boundary (``inf`` if none
+    on the samples), the bracket then shrunk by batched 8-point sections to relative ``rtol``."""
+    ts = t_max * np.arange(1, samples + 1) / samples
+    a = P.abscissas(ts[:, None] * d[None, :])
+    hit = np.flatnonzero(a >= 0.0)
+    if hit.size == 0:
+        return math.inf
+    i = int(hit[0])
+    return bisect_crossing(P, d, (float(ts[i - 1]) if i else 0.0), float(ts[i]), rtol)
+
+
+def _best_starts(P: Pieces, starts: list[np.ndarray], t_max: float, count: int, samples: int = 16,
+                 rtol: float = 1e-4) -> list[tuple[float, np.ndarray]]:
+    """The ``count`` smallest :func:`crossing` values of the starts (ascending; ties in start
+    order), without bisecting the others.
+
+    One batched scan (:func:`first_hits`) gives each start's first sampled index ``i`` beyond
+    the boundary; its crossing value then lies in ``(ts[i-1], ts[i]]``. Every start of a larger
+    index ``j > i`` has a value above ``ts[j-1] >= ts[i]``: strictly larger. So bisecting whole
+    index groups in increasing order until ``count`` values are known gives exactly the first
+    ``count`` entries of the sorted list of all values (the stable sort keeps ties in start
+    order, and ties occur within a group only)."""
+    ts, first = first_hits(P, np.array(starts), t_max, samples)
+    out: list[tuple[float, np.ndarray]] = []
+    for i in np.unique(first[first < samples]):
+        if len(out) >= count:
+            break
+        lo, hi = (float(ts[i - 1]) if i else 0.0), float(ts[i])
+        out += [(bisect_crossing(P, starts[k], lo, hi, rtol), starts[k]) for k in np.flatnonzero(first == i)]
+    out.sort(key=lambda x: x[0])
+    return out[:count]
 
 
 def _unit(x: np.ndarray) -> np.ndarray:
@@ -191,10 +240,10 @@ def worst_direction(P: Pieces, t_max: float, refine: int = 2, maxiter: int = 150
     """Smallest destabilizing size ``t*`` and direction ``d*`` (``inf`` when none is found within
     ``t_max``): vertex/axis starts, then Nelder-Mead on the direction from the ``refine`` best."""
     m = len(P.names)
-    scored = [(crossing(P, d, t_max, samples=16, rtol=1e-4), d) for d in _starts(m)]
-    scored.sort(key=lambda x: x[0])
+    # the best starts of the sorted crossing values of every start (the others are not bisected)
+    scored = _best_starts(P, _starts(m), t_max, max(1, refine if m <= 4 else 1))
     best_t, best_d = math.inf, np.ones(m)
-    for t0, d0 in scored[: max(1, refine if m <= 4 else 1)]:
+    for t0, d0 in scored:
         if not math.isfinite(t0):
             continue
         cap = min(t_max, 1.5 * t0)
