@@ -15,6 +15,7 @@ discrete (``dt > 0``) time.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from typing import Any
 
@@ -42,6 +43,9 @@ class USS:
         the system is ``F_u(H, Delta)``, ``Delta`` in normalized units (``[-1, 1]`` the box).
     nstates, ninputs, noutputs : int
     dt : float or None
+
+    A USS is immutable: its parts ``A``, ``B``, ``C``, ``D`` (each a structured reduction of the
+    system matrix) and ``lft`` are computed once, when first read.
     """
 
     __array_ufunc__ = None
@@ -52,22 +56,22 @@ class USS:
         self.ninputs = S.shape[1] - self.nstates
 
     # ---------------------------------------------------------------- parts
-    @property
+    @functools.cached_property
     def A(self) -> UMatrix:
         n = self.nstates
         return self.S[:n, :n]
 
-    @property
+    @functools.cached_property
     def B(self) -> UMatrix:
         n = self.nstates
         return self.S[:n, n:]
 
-    @property
+    @functools.cached_property
     def C(self) -> UMatrix:
         n = self.nstates
         return self.S[n:, :n]
 
-    @property
+    @functools.cached_property
     def D(self) -> UMatrix:
         n = self.nstates
         return self.S[n:, n:]
@@ -80,7 +84,7 @@ class USS:
     def nominal(self) -> control.StateSpace:
         return self._ss(self.S.nominal)
 
-    @property
+    @functools.cached_property
     def lft(self) -> tuple[control.StateSpace, _lft.Blocks]:
         M, blocks = self.S.lft
         q, n = sum(r for _, r in blocks), self.nstates
