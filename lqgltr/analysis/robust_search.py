@@ -15,6 +15,7 @@ refined by Nelder-Mead on the direction (a local search on the box; Skogestad & 
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass
@@ -98,20 +99,33 @@ class Pieces:
         if self.q == 0:
             return np.full(k, self.abscissa(np.zeros(0)))
         dd = ds[:, self.rows]  # (k, q)
-        E = np.eye(self.q)[None] - self.Dzw[None] * dd[:, None, :]
+        E = self._eye - self.Dzw * dd[:, None, :]
         try:
-            X = np.linalg.solve(E, np.broadcast_to(self.Cz, (k, *self.Cz.shape)))
+            X = np.linalg.solve(E, self.Cz)  # Cz (q, n) broadcasts over the stack
         except np.linalg.LinAlgError:
             return np.array([self.abscissa(d) for d in ds])
-        Ak = self.A[None] + (self.Bw[None] * dd[:, None, :]) @ X
-        ok = np.all(np.isfinite(Ak), axis=(1, 2))
-        out = np.full(k, math.inf)
-        if np.any(ok):
-            lam = np.linalg.eigvals(Ak[ok])
-            out[ok] = np.max(np.abs(lam), axis=1) - 1.0 if self.dt else np.max(lam.real, axis=1)
-        if self.Dzw.any():
+        Ak = self.A + (self.Bw * dd[:, None, :]) @ X
+        ok = np.isfinite(Ak).all(axis=(1, 2))
+        if ok.all():
+            lam = np.linalg.eigvals(Ak)
+            out = np.abs(lam).max(axis=1) - 1.0 if self.dt else lam.real.max(axis=1)
+        else:
+            out = np.full(k, math.inf)
+            if ok.any():
+                lam = np.linalg.eigvals(Ak[ok])
+                out[ok] = np.abs(lam).max(axis=1) - 1.0 if self.dt else lam.real.max(axis=1)
+        if self._feedthrough:
             out[np.linalg.det(E) <= DET_MIN] = math.inf
         return out
+
+    @functools.cached_property
+    def _eye(self) -> np.ndarray:
+        return np.eye(self.q)
+
+    @functools.cached_property
+    def _feedthrough(self) -> bool:
+        """``Dzw`` nonzero: the LFT can lose well-posedness (checked by ``det(I - Dzw Delta)``)."""
+        return bool(self.Dzw.any())
 
     def boundary_pole(self, d: np.ndarray) -> complex:
         """The pole of ``A(delta)`` closest to the boundary (largest abscissa)."""
