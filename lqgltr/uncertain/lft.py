@@ -27,7 +27,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 
 from lqgltr.errors import InputError
 
@@ -132,12 +131,12 @@ def concat(a: LFT, b: LFT, axis: int) -> LFT:
     z = np.zeros((a.q, b.q))
     M11 = np.block([[a.M11, z], [z.T, b.M11]])
     if axis == 1:
-        M12 = sla.block_diag(a.M12, b.M12)
+        M12 = _block_diag(a.M12, b.M12)
         M21 = np.hstack([a.M21, b.M21])
         M22 = np.hstack([a.M22, b.M22])
     else:
         M12 = np.vstack([a.M12, b.M12])
-        M21 = sla.block_diag(a.M21, b.M21)
+        M21 = _block_diag(a.M21, b.M21)
         M22 = np.vstack([a.M22, b.M22])
     return _stack(a, b, M11, M12, M21, M22)
 
@@ -173,6 +172,18 @@ def kron_eye(a: LFT, k: int) -> LFT:
     names = [name for _ in range(k) for name in expand(a.blocks)]
     order = np.array(sorted(range(len(names)), key=lambda i: names[i]), dtype=int)
     return reduce(LFT(out.M11[np.ix_(order, order)], out.M12[order], out.M21[:, order], out.M22, out.blocks))
+
+
+def _block_diag(*blocks: np.ndarray) -> np.ndarray:
+    """``scipy.linalg.block_diag`` of 2-D arrays (the same matrix): the reductions place blocks
+    thousands of times per interconnection, where scipy's array-API dispatch costs 15x the copy."""
+    out = np.zeros((sum(b.shape[0] for b in blocks), sum(b.shape[1] for b in blocks)),
+                   dtype=np.result_type(*blocks) if blocks else float)
+    i = j = 0
+    for b in blocks:
+        out[i:i + b.shape[0], j:j + b.shape[1]] = b
+        i, j = i + b.shape[0], j + b.shape[1]
+    return out
 
 
 def _orth(X: np.ndarray, tol: float) -> np.ndarray:
@@ -232,7 +243,7 @@ def _tols(a: LFT, ref: list[float], side: int) -> list[float]:
 
 def _project(a: LFT, V: list[np.ndarray]) -> LFT:
     """Restrict every block to the span of its basis ``V[i]`` (dropping empty blocks)."""
-    T = sla.block_diag(*V)
+    T = _block_diag(*V)
     blocks = tuple((name, v.shape[1]) for (name, _), v in zip(a.blocks, V) if v.shape[1])
     return LFT(T.T @ a.M11 @ T, T.T @ a.M12, a.M21 @ T, a.M22, blocks)
 
