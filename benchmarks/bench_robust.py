@@ -31,6 +31,21 @@ loop-at-a-time margins too, robstab of the disk-margin system again) and checks 
 the same bounds. Measured 22 Dec 2026 (2 cores, shared): fast path 8.3 to 9.9 s CPU, 61 AB13MD
 calls; reference path 67.8 s CPU, 1046 calls, same bounds (docs/robust.md, "The speed path").
 BLAS threads are pinned to one (``OMP_NUM_THREADS=1`` unless set).
+
+Before/after against another tree (issue 23: the robust margin ``lqgltr design`` prints, and the
+report section's analysis), each measurement in a fresh process, the two trees interleaved::
+
+    python benchmarks/bench_robust.py --design --against /tmp/base --repeat 3    # design's margin
+    python benchmarks/bench_robust.py --section --against /tmp/base --repeat 3   # the section
+    python benchmarks/bench_robust.py --design --profile                         # what remains
+    python benchmarks/bench_robust.py --quick                                    # design's margin, once
+
+``--against DIR`` runs the same measurement with ``PYTHONPATH=DIR`` (a checkout of the code before,
+e.g. ``git archive 276715e | tar -x -C /tmp/base``), alternating with this tree; printed: the CPU
+of :func:`lqgltr.robust_study.study_robustness` per run (min and median per tree, and their ratio;
+CPU, not wall, since the machine is shared) and whether the two records (``PlantRobustness.to_dict``
+of every plant, as ``design.json`` and ``results.json`` hold them) are the same bytes. ``--profile``
+prints the cProfile summary of one run, grouped by where the time goes.
 """
 
 from __future__ import annotations
@@ -144,12 +159,121 @@ def section(reference: bool) -> int:
     return 0 if same else 1
 
 
+#: The two analyses timed before/after: what ``lqgltr design`` prints, and the report's section.
+KINDS = {"design": {"loops": ("ltr",), "disk": False}, "section": {}}
+
+
+def measure(kind: str, out: Path | None = None) -> tuple[float, int]:
+    """CPU seconds and AB13MD calls of :func:`lqgltr.robust_study.study_robustness` of the paper's
+    study as ``lqgltr design`` (``kind="design"``) or the report (``"section"``) runs it, in this
+    process (the first call after the design, as the commands make it); the record of every plant
+    (JSON, floats as ``repr``) is written to ``out``."""
+    import json
+
+    from lqgltr.robust_study import study_robustness
+    from lqgltr.study import design_study
+
+    design = design_study(load_study(STUDY))
+    calls = _counting()
+    c0 = time.process_time()
+    rob = study_robustness(design, **KINDS[kind])
+    cpu = time.process_time() - c0
+    if out is not None:
+        out.write_text(json.dumps([r.to_dict() for r in rob], indent=1))
+    return cpu, calls[0]
+
+
+def _child(kind: str, tree: Path, out: Path) -> tuple[float, int]:
+    """:func:`measure` in a fresh process with ``PYTHONPATH=tree``."""
+    import subprocess
+    import sys
+
+    env = {**os.environ, "PYTHONPATH": str(tree)}
+    res = subprocess.run([sys.executable, __file__, "--measure", kind, "--json-out", str(out)], env=env,
+                         cwd=STUDY.parent.parent, capture_output=True, text=True, check=True)
+    cpu, calls = res.stdout.split()[-2:]
+    return float(cpu), int(calls)
+
+
+def against(kind: str, base: Path, repeat: int) -> int:
+    """:func:`measure` of this tree and of ``base``, interleaved, ``repeat`` times each."""
+    import statistics
+    import tempfile
+
+    here = Path(__file__).resolve().parent.parent
+    runs: dict[str, list[float]] = {"base": [], "this": []}
+    calls: dict[str, int] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        outs = {"base": Path(tmp) / "base.json", "this": Path(tmp) / "this.json"}
+        for i in range(repeat):
+            for name, tree in (("base", base), ("this", here)):
+                cpu, calls[name] = _child(kind, tree, outs[name])
+                runs[name].append(cpu)
+                print(f"  run {i + 1} {name:4s} {cpu:6.3f} s CPU, {calls[name]} AB13MD calls")
+        same = outs["base"].read_bytes() == outs["this"].read_bytes()
+    lo = {k: min(v) for k, v in runs.items()}
+    med = {k: statistics.median(v) for k, v in runs.items()}
+    print(f"{kind}: base {lo['base']:.3f} s CPU (median {med['base']:.3f}), this tree {lo['this']:.3f} s "
+          f"(median {med['this']:.3f}): {lo['base'] / lo['this']:.2f}x less CPU; AB13MD calls "
+          f"{calls['base']} -> {calls['this']}; records {'the same bytes' if same else 'DIFFER'}")
+    return 0 if same else 1
+
+
+#: Where the time of a profile goes: (label, function names of the group's entry points).
+GROUPS = (("AB13MD (slycot)", ("ab13md",)),
+          ("eigenvalue sweep (worst_direction)", ("worst_direction",)),
+          ("worst-case disk search (_search)", ("_search",)),
+          ("worst-case disk bisection (_alpha_bound)", ("_alpha_bound",)),
+          ("uncertain plant and loops (LFT arithmetic)", ("_design_plant", "closed_loops")),
+          ("complex-mu bounds (cheap_upper)", ("cheap_upper",)),
+          ("exact checks and rays", ("_boundary", "_ray")))
+
+
+def profile(kind: str) -> int:
+    """cProfile of one :func:`measure`, grouped by :data:`GROUPS` (cumulative; groups may nest)."""
+    import cProfile
+    import pstats
+
+    pr = cProfile.Profile()
+    pr.enable()
+    measure(kind)
+    pr.disable()
+    st = pstats.Stats(pr)
+    total = max(ct for (_, _, fn), (_, _, _, ct, _) in st.stats.items() if fn == "study_robustness")
+    print(f"profile of {kind} (under cProfile: {total:.2f} s in study_robustness)")
+    for label, names in GROUPS:
+        ct = sum(v[3] for (_, _, fn), v in st.stats.items() if fn in names)
+        print(f"  {label:45s} {ct:6.2f} s  {100 * ct / total:5.1f} %")
+    st.sort_stats("tottime").print_stats(12)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--budget", type=float, default=120.0, help="seconds of sampling at most (default 120)")
     ap.add_argument("--section", action="store_true", help="time the report section's analysis (both plants)")
     ap.add_argument("--reference", action="store_true", help="with --section: also the reference path")
+    ap.add_argument("--design", action="store_true", help="time the robust margin lqgltr design prints")
+    ap.add_argument("--against", type=Path, help="with --design/--section: interleave with this tree (PYTHONPATH)")
+    ap.add_argument("--repeat", type=int, default=3, help="with --against: runs per tree (default 3)")
+    ap.add_argument("--profile", action="store_true", help="with --design/--section: where the time goes")
+    ap.add_argument("--quick", action="store_true", help="the robust margin of lqgltr design, once")
+    ap.add_argument("--measure", choices=sorted(KINDS), help=argparse.SUPPRESS)
+    ap.add_argument("--json-out", type=Path, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    if args.measure:
+        cpu, calls = measure(args.measure, args.json_out)
+        print(f"{cpu:.6f} {calls}")
+        return 0
+    kind = "section" if args.section else "design" if (args.design or args.quick) else None
+    if kind and args.against:
+        return against(kind, args.against.resolve(), max(1, args.repeat))
+    if kind and args.profile:
+        return profile(kind)
+    if args.quick or args.design:
+        cpu, calls = measure("design")
+        print(f"robust margin of lqgltr design (both plants, LQG/LTR loop): {cpu:.2f} s CPU, {calls} AB13MD calls")
+        return 0
     if args.section:
         return section(args.reference)
     cfg = load_study(STUDY)
