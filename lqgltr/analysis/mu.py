@@ -147,6 +147,33 @@ def _mu_upper_screened(M: np.ndarray, tol: float = 1e-9) -> tuple[np.ndarray, np
     return u, logd
 
 
+#: Rows optimized per batch by :func:`_mu_upper_peak`.
+PEAK_BATCH = 8
+
+
+def _mu_upper_peak(M: np.ndarray) -> float:
+    """``max`` over a stack of :func:`_mu_upper_batch`'s bounds (default settings), optimizing only
+    the rows that can hold it.
+
+    Each row's optimized bound is at most its Osborne-balanced ``sigma_max`` ``u0`` (the search
+    starts there and keeps its best point), and rows are optimized independently of each other, so
+    taking the rows in decreasing ``u0``, :data:`PEAK_BATCH` at a time, and stopping when the next
+    ``u0`` lies below the largest optimized bound (by more than round-off) gives the maximum of the
+    whole stack's optimized curve."""
+    k = M.shape[0]
+    if M.shape[1] <= 2 or k <= 2 * PEAK_BATCH:
+        return float(np.max(_mu_upper_batch(M)[0]))
+    u0 = _osborne_bound(M)
+    order = np.argsort(-u0, kind="stable")
+    best = -math.inf
+    for i0 in range(0, k, PEAK_BATCH):
+        idx = order[i0:i0 + PEAK_BATCH]
+        if u0[idx[0]] < best * (1.0 - 1e-9):
+            break
+        best = max(best, float(np.max(_mu_upper_batch(M[idx])[0])))
+    return best
+
+
 def _mu_upper_batch(
     M: np.ndarray,
     iters: int = 60,

@@ -29,7 +29,7 @@ from scipy.optimize import minimize
 
 from lqgltr.lti import FreqResponse
 from lqgltr.analysis.diskmargin import disk_gain_phase, disk_margins
-from lqgltr.analysis.mu import _mu_upper_batch
+from lqgltr.analysis.mu import _mu_upper_peak
 from lqgltr.analysis.robust_dg import Scaling, dg_alpha
 from lqgltr.analysis.robust import RobStabResult, robstab
 from lqgltr.analysis.robust_mu import Structure, balanced_upper, freq_grid, mu_upper_scaled, round_out
@@ -180,7 +180,7 @@ def _witness_alpha(P: Pieces, d: np.ndarray, w: np.ndarray, chans: list[int]) ->
     if len(chans) == 1:
         peak = float(np.max(np.abs(sub[:, 0, 0])))
     else:
-        peak = float(np.max(_mu_upper_batch(sub)[0]))
+        peak = _mu_upper_peak(sub)  # max of the optimized complex-mu curve
     return 1.0 / peak if peak > 0 else math.inf
 
 
