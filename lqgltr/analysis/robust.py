@@ -267,8 +267,7 @@ def _padded(G: np.ndarray, q: int, k: int, gamma: float) -> np.ndarray:
 
 def _gain_grid(P: Pieces, d: np.ndarray, w: np.ndarray) -> float:
     """Largest singular value of ``G(delta)`` on the grid (the search objective)."""
-    S = P.usys.usubs(P.values(d))
-    Gw = FreqResponse(np.asarray(S.A), np.asarray(S.B), np.asarray(S.C), np.asarray(S.D), P.dt)(w)
+    Gw = FreqResponse(*P.usys.matrices_at(P.values(d)), P.dt)(w)
     return float(np.max(np.linalg.svd(Gw, compute_uv=False)[:, 0]))
 
 

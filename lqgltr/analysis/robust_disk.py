@@ -174,8 +174,7 @@ def _witness_alpha(P: Pieces, d: np.ndarray, w: np.ndarray, chans: list[int]) ->
     """Disk margin of ``M(delta)`` on the grid: ``1/max|M_ii|`` or ``1/max mu_complex``."""
     if P.abscissa(d) >= 0.0:  # the closed loop at delta is already unstable
         return 0.0
-    S = P.usys.usubs(P.values(d))
-    Mw = FreqResponse(np.asarray(S.A), np.asarray(S.B), np.asarray(S.C), np.asarray(S.D), P.dt)(w)
+    Mw = FreqResponse(*P.usys.matrices_at(P.values(d)), P.dt)(w)
     sub = Mw[:, chans][:, :, chans]
     if len(chans) == 1:
         peak = float(np.max(np.abs(sub[:, 0, 0])))

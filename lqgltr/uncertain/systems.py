@@ -104,6 +104,12 @@ class USS:
         """The system at actual parameter values (missing names at nominal)."""
         return self._ss(self.S.usubs(values))
 
+    def matrices_at(self, values: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(A, B, C, D)`` of :meth:`usubs` as arrays, without building a ``control.StateSpace``
+        (the searches over the box evaluate thousands of points)."""
+        S, n = self.S.usubs(values), self.nstates
+        return tuple(np.ascontiguousarray(X, dtype=float) for X in (S[:n, :n], S[:n, n:], S[n:, :n], S[n:, n:]))
+
     def sample(self, n: int, seed: Any = None) -> list[tuple[dict[str, float], control.StateSpace]]:
         """``n`` systems at parameters drawn uniformly in the normalized box (MATLAB ``usample``).
 
