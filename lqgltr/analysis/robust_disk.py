@@ -151,15 +151,26 @@ def _alpha_bound(Hw: np.ndarray, q: int, chans: list[int], alpha0: float, reps: 
             if best <= 0.0:
                 return 0.0
         return best
+    # Each row's balanced bound depends on alpha only, and its certified alpha on the scaling
+    # only (both are evaluated row by row): they are kept, and computed again only for a new
+    # alpha or a new scaling.
     open_ = np.ones(Ms.shape[0], dtype=bool)
+    cu, cu_alpha = np.full(Ms.shape[0], -math.inf), math.nan
+    cert, ncert = np.full(Ms.shape[0], -math.inf), 0  # best certified alpha of the first ncert scalings
     while np.any(open_):
-        cu = np.full(Ms.shape[0], -math.inf)
-        cu[open_] = balanced_upper(at(Ms[open_], best), s)
+        if best != cu_alpha:
+            cu = np.full(Ms.shape[0], -math.inf)
+            cu[open_] = balanced_upper(at(Ms[open_], best), s)
+            cu_alpha = best
+        else:
+            cu[~open_] = -math.inf
         open_ &= cu >= 1.0  # the complex bound certifies alpha there
-        for S in known:
+        for S in known[ncert:]:
             if np.any(open_):
                 sel = np.flatnonzero(open_)
-                open_[sel[dg_alpha(Ms[sel], S, q) >= best]] = False
+                cert[sel] = np.maximum(cert[sel], dg_alpha(Ms[sel], S, q))
+        ncert = len(known)
+        open_ &= ~(cert >= best)  # a known scaling certifies alpha there
         if not np.any(open_):
             break
         i = int(np.argmax(np.where(open_, cu, -math.inf)))
