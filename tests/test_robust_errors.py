@@ -36,7 +36,7 @@ def test_robstab_and_wcgain_need_a_system(fn, bad):
 
 
 def test_an_uncertain_matrix_or_a_static_uss_is_not_a_system():
-    P, a = _plant()
+    _, a = _plant()
     assert "UReal" in _raises("usys", lqgltr.robstab, a)
     static = lqgltr.uss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), a)
     assert "static gain" in _raises("usys", lqgltr.robstab, static)

@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_robust import _two_mass
 
 import lqgltr
 import lqgltr.analysis.robust_mu as rm
 from lqgltr.analysis.mu import _mu_upper_batch, _mu_upper_peak
 from lqgltr.analysis.robust_search import _best_starts, _starts, crossing, pieces
 from lqgltr.lti import FreqResponse
-from test_robust import _two_mass
 
 
 def _random_loop(seed: int, m: int):
@@ -64,7 +64,7 @@ def test_robstab_runs_ab13md_at_the_witness_frequency_once(monkeypatch):
     seen: list[bytes] = []
     inner = rm._ab13md
 
-    def counted(M, s):  # noqa: ANN001, ANN202 - a thin wrapper
+    def counted(M, s):
         seen.append(np.ascontiguousarray(M).tobytes())
         return inner(M, s)
 
