@@ -25,6 +25,8 @@ uncertainty". See ``docs/robust.md``, "In a study".
 
 from __future__ import annotations
 
+import concurrent.futures
+import multiprocessing
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -374,9 +376,45 @@ def plant_robustness(pd: PlantDesign, *, loops: Sequence[str] = LOOP_KEYS, disk:
                            discretization=disc, repetitions=reps)
 
 
+#: What a forked worker of :func:`study_robustness` analyses: (plants, loops, disk).
+_WORK: tuple[tuple[PlantDesign, ...], tuple[str, ...], bool] | None = None
+
+
+def _plant_job(i: int) -> PlantRobustness:
+    """:func:`plant_robustness` of plant ``i`` of :data:`_WORK` (in a forked worker)."""
+    assert _WORK is not None
+    plants, loops, disk = _WORK
+    return plant_robustness(plants[i], loops=loops, disk=disk)
+
+
 def study_robustness(design: StudyDesign, *, loops: Sequence[str] = LOOP_KEYS,
-                     disk: bool = True) -> tuple[PlantRobustness, ...]:
-    """:func:`plant_robustness` of every plant of ``design`` that has an ``uncertainty:`` box."""
+                     disk: bool = True, workers: int = 1) -> tuple[PlantRobustness, ...]:
+    """:func:`plant_robustness` of every plant of ``design`` that has an ``uncertainty:`` box.
+
+    Parameters
+    ----------
+    design : StudyDesign
+    loops, disk
+        As :func:`plant_robustness`.
+    workers : int
+        Processes for the plants (default 1: in this process). With more, the plants are
+        analysed in forked workers, at most one per plant; each runs the same computation, so the
+        results are the same (with BLAS pinned to one thread, as the benchmarks and the CLI run).
+        Where ``fork`` is not available the plants run in this process.
+    """
+    global _WORK
     if not isinstance(design, StudyDesign):
         raise InputError("design", f"expected a StudyDesign, got {type(design).__name__}")
-    return tuple(plant_robustness(pd, loops=loops, disk=disk) for pd in design.plants if pd.data.uncertainty)
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise InputError("workers", f"must be a positive integer, got {workers!r}")
+    plants = tuple(pd for pd in design.plants if pd.data.uncertainty)
+    n = min(workers, len(plants))
+    if n <= 1 or "fork" not in multiprocessing.get_all_start_methods():
+        return tuple(plant_robustness(pd, loops=loops, disk=disk) for pd in plants)
+    _WORK = (plants, tuple(loops), bool(disk))
+    try:
+        ctx = multiprocessing.get_context("fork")
+        with concurrent.futures.ProcessPoolExecutor(max_workers=n, mp_context=ctx) as pool:
+            return tuple(pool.map(_plant_job, range(len(plants))))
+    finally:
+        _WORK = None

@@ -87,3 +87,23 @@ def test_uss_parts_are_computed_once_and_matrices_at_is_usubs():
     S = P.usubs(vals)
     for X, Y in zip(P.matrices_at(vals), (S.A, S.B, S.C, S.D)):
         assert np.array_equal(X, np.asarray(Y)) and X.flags.c_contiguous
+
+
+def test_study_robustness_in_workers_gives_the_same_records():
+    """The plants analysed in forked workers (``workers=2``) give the records of the in-process
+    analysis, byte for byte (the design command's margin of the paper's two plants)."""
+    import json
+
+    from lqgltr.config import load_study
+    from lqgltr.robust_study import study_robustness
+    from lqgltr.study import design_study
+
+    design = design_study(load_study("studies/remus_platoon.yaml"), margins=False)
+    one = study_robustness(design, loops=("ltr",), disk=False)
+    two = study_robustness(design, loops=("ltr",), disk=False, workers=2)
+    assert [r.plant for r in two] == ["leader", "follower"]
+    assert json.dumps([r.to_dict() for r in one]) == json.dumps([r.to_dict() for r in two])
+    for bad in (0, 1.5, True):
+        with pytest.raises(lqgltr.InputError) as err:
+            study_robustness(design, workers=bad)
+        assert err.value.argument == "workers"
