@@ -29,22 +29,27 @@ import concurrent.futures
 import multiprocessing
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 import scipy.linalg
 
+from lqgltr._lazy import lazy_module
 from lqgltr.analysis import disk_margins
 from lqgltr.analysis.robust import robstab
 from lqgltr.analysis.robust_disk import wcdiskmargin
 from lqgltr.config import ResolvedPlant
-from lqgltr.design.discrete import c2d
 from lqgltr.errors import InputError
+from lqgltr.lti import c2d_matrices
 from lqgltr.models import model_parameters
 from lqgltr.study import LQG_LOOP, TARGET_LOOP, PlantDesign, StudyDesign, ltr_loop_name
 from lqgltr.uncertain import feedback, ureal, uss
 from lqgltr.uncertain.matrices import umat
+
+if TYPE_CHECKING:
+    import control
+else:  # loaded when a python-control system is built (plant_at, the nominal disk margin)
+    control = lazy_module("control")
 
 __all__ = ["LoopRobustness", "PlantRobustness", "closed_loops", "plant_at", "plant_robustness", "study_robustness",
            "uncertain_plant", "uncertain_zoh"]
@@ -106,6 +111,11 @@ def plant_at(d: ResolvedPlant, values: Mapping[str, float]) -> control.StateSpac
     left out stay nominal), in floats: the model's coefficient map and the entry offsets that
     :func:`uncertain_plant` builds uncertain (``uncertain_plant(d).usubs(values)``, without the
     cost of the uncertain arithmetic)."""
+    return control.ss(*_plant_matrices(d, values))
+
+
+def _plant_matrices(d: ResolvedPlant, values: Mapping[str, float]) -> tuple[np.ndarray, ...]:
+    """``(A, B, C, D)`` of :func:`plant_at` (arrays, without python-control)."""
     vals = {u.name: float(values.get(u.name, u.nominal)) for u in d.uncertainty}
     A, B, C = np.array(d.A, dtype=float), np.array(d.B, dtype=float), np.array(d.C, dtype=float)
     coeffs = {u.name: vals[u.name] for u in d.uncertainty if u.entry is None}
@@ -119,7 +129,7 @@ def plant_at(d: ResolvedPlant, values: Mapping[str, float]) -> control.StateSpac
         if u.entry is not None:
             k, i, j = u.entry
             mats[k][i, j] += vals[u.name] - u.nominal
-    return control.ss(mats["A"], mats["B"], mats["C"], np.array(d.D, dtype=float))
+    return mats["A"], mats["B"], mats["C"], np.array(d.D, dtype=float)
 
 
 def uncertain_zoh(P: Any, dt: float) -> Any:
@@ -137,11 +147,11 @@ def uncertain_zoh(P: Any, dt: float) -> Any:
     eye = np.eye(n + m)
     Dm = -0.5 * X + (X @ X) * (1.0 / 12.0) + eye
     E = X @ Dm.inv() + eye
-    nom = P.nominal
-    exact = c2d(control.ss(nom.A, nom.B, nom.C, nom.D), float(dt))
+    S0 = P.S.nominal  # [[A, B], [C, D]] at the nominal
+    exact_A, exact_B, _, _ = c2d_matrices(S0[:n, :n], S0[:n, n:], S0[n:, :n], S0[n:, n:], float(dt), "zoh")
     Epade0 = E.nominal
-    Phi = E[:n, :n] + (np.asarray(exact.A) - Epade0[:n, :n])
-    Gam = E[:n, n:] + (np.asarray(exact.B) - Epade0[:n, n:])
+    Phi = E[:n, :n] + (np.asarray(exact_A) - Epade0[:n, :n])
+    Gam = E[:n, n:] + (np.asarray(exact_B) - Epade0[:n, n:])
     return uss(Phi, Gam, P.C, P.D, dt=float(dt))
 
 
@@ -273,11 +283,11 @@ def _boundaries(pd: PlantDesign, points: Sequence[Mapping[str, float]], key: str
     ``points`` (parameter values): the float plant (:func:`plant_at`), its exact ZOH equivalent
     for a sampled design (``expm`` of ``[[A, B], [0, 0]] T``, batched over the points), and the
     loop's certain compensator."""
-    plants = [plant_at(pd.data, v) for v in points]
-    A = np.stack([np.asarray(P.A, dtype=float) for P in plants])
-    B = np.stack([np.asarray(P.B, dtype=float) for P in plants])
-    C = np.asarray(plants[0].C, dtype=float)
-    D = np.asarray(plants[0].D, dtype=float)
+    plants = [_plant_matrices(pd.data, v) for v in points]
+    A = np.stack([np.asarray(P[0], dtype=float) for P in plants])
+    B = np.stack([np.asarray(P[1], dtype=float) for P in plants])
+    C = np.asarray(plants[0][2], dtype=float)
+    D = np.asarray(plants[0][3], dtype=float)
     n, m = B.shape[1], B.shape[2]
     if pd.dt is not None:
         X = np.zeros((len(plants), n + m, n + m))
@@ -371,7 +381,7 @@ def plant_robustness(pd: PlantDesign, *, loops: Sequence[str] = LOOP_KEYS, disk:
             ray=_ray(pd, dest, key) if dest else ((), ())))
     disc = None if pd.dt is None else (f"zero-order hold at {1.0 / pd.dt:g} Hz: Padé [{PADE_ORDER}/{PADE_ORDER}] "
                                        "of the uncertain ZOH map, exact at the nominal")
-    reps = {name: int(r) for name, r in P.lft[1]}
+    reps = {name: int(r) for name, r in P.lft_matrices[-1]}
     return PlantRobustness(plant=pd.name, side=side, box=tuple(pd.data.uncertainty), loops=tuple(out),
                            discretization=disc, repetitions=reps)
 

@@ -152,9 +152,9 @@ def pieces(usys: Any, name: str = "usys") -> Pieces:
     """Split an uncertain system's LFT (a certain system gives ``q = 0``); anything but a USS or
     a python-control system with states raises :class:`~lqgltr.errors.InputError` naming ``name``."""
     usys = as_system(usys, name)
-    H, blocks = usys.lft
+    *H, blocks = usys.lft_matrices
     q = sum(r for _, r in blocks)
-    A, B, C, D = (np.asarray(X, dtype=float) for X in (H.A, H.B, H.C, H.D))
+    A, B, C, D = (np.asarray(X, dtype=float) for X in H)
     n = A.shape[0]
     B, C = B.reshape(n, -1), C.reshape(-1, n)
     names = tuple(n_ for n_, _ in blocks)

@@ -16,18 +16,31 @@ discrete (``dt > 0``) time.
 from __future__ import annotations
 
 import functools
+import sys
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 
-from lqgltr.lti import check_dt, same_dt, sampled_ss_data
+from lqgltr._lazy import lazy_module
+from lqgltr.lti import SystemData, check_dt, same_dt, sampled_ss_data
 from lqgltr.errors import InputError
 from lqgltr.uncertain.matrices import UMatrix, as_umatrix, normalized, umat
 from lqgltr.uncertain import lft as _lft
 
+if TYPE_CHECKING:
+    import control
+else:  # loaded when a python-control system is built: the analyses work on arrays
+    control = lazy_module("control")
+
 __all__ = ["USS", "as_system", "as_uss", "feedback", "lft", "usample", "uss", "usubs"]
+
+
+def _is_control(x: Any) -> bool:
+    """``x`` is a python-control ``StateSpace`` or ``TransferFunction`` (without loading
+    python-control: such an object exists only once it is loaded)."""
+    mod = sys.modules.get("control")
+    return mod is not None and isinstance(x, (mod.StateSpace, mod.TransferFunction))
 
 
 class USS:
@@ -86,6 +99,12 @@ class USS:
 
     @functools.cached_property
     def lft(self) -> tuple[control.StateSpace, _lft.Blocks]:
+        A, B, C, D, blocks = self.lft_matrices
+        return control.ss(A, B, C, D, 0 if self.dt is None else self.dt), blocks
+
+    @functools.cached_property
+    def lft_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, _lft.Blocks]:
+        """``(A, B, C, D, blocks)`` of :attr:`lft` as arrays (without python-control)."""
         M, blocks = self.S.lft
         q, n = sum(r for _, r in blocks), self.nstates
         # rows of M: [z; x'; y], columns: [w; x; u]  ->  H: states x, inputs [w; u], outputs [z; y]
@@ -94,7 +113,7 @@ class USS:
         B = np.hstack([M[x, z], M[x, y]])
         C = np.vstack([M[z, x], M[y, x]])
         D = np.block([[M[z, z], M[z, y]], [M[y, z], M[y, y]]])
-        return control.ss(A, B, C, D, 0 if self.dt is None else self.dt), blocks
+        return A, B, C, D, blocks
 
     def _ss(self, S: np.ndarray) -> control.StateSpace:
         n = self.nstates
@@ -215,10 +234,11 @@ def uss(A: Any, B: Any, C: Any, D: Any, dt: Any = None) -> USS:
 
 
 def as_uss(x: Any, name: str, dt: float | None = None) -> USS:
-    """A USS from a USS, a python-control system, or a (possibly uncertain) static gain."""
+    """A USS from a USS, a python-control system, a :class:`lqgltr.lti.SystemData`, or a
+    (possibly uncertain) static gain."""
     if isinstance(x, USS):
         return x
-    if isinstance(x, (control.StateSpace, control.TransferFunction)):
+    if _is_control(x) or isinstance(x, SystemData):
         A, B, C, D, xdt = sampled_ss_data(name, x)
         return _make(A, B, C, D, A.shape[0], xdt)
     return USS(as_umatrix(x, name), 0, dt)
@@ -228,7 +248,7 @@ def as_system(x: Any, name: str) -> USS:
     """A USS from a USS or a python-control system with at least one state: the argument of an
     analysis over time or frequency. A number, an array, an uncertain matrix or anything else
     raises :class:`InputError` naming ``name``."""
-    if not isinstance(x, (USS, control.StateSpace, control.TransferFunction)):
+    if not (isinstance(x, (USS, SystemData)) or _is_control(x)):
         raise InputError(name, "must be an uncertain system (lqgltr.uss) or a python-control system, "
                                f"got {type(x).__name__}")
     g = as_uss(x, name)
@@ -240,7 +260,7 @@ def as_system(x: Any, name: str) -> USS:
 def _certain_part(x: Any, name: str) -> None:
     """Check one certain part of :func:`feedback` (a python-control system, a number or a real
     matrix), so that python-control is never handed a string or an object it rejects."""
-    if not isinstance(x, (control.StateSpace, control.TransferFunction)):
+    if not (_is_control(x) or isinstance(x, SystemData)):
         as_umatrix(x, name)  # raises InputError naming ``name``
 
 
