@@ -40,7 +40,7 @@ from lqgltr.analysis.robust import robstab
 from lqgltr.analysis.robust_disk import wcdiskmargin
 from lqgltr.config import ResolvedPlant
 from lqgltr.errors import InputError
-from lqgltr.lti import c2d_matrices
+from lqgltr.lti import SystemData, c2d_matrices
 from lqgltr.models import model_parameters
 from lqgltr.study import LQG_LOOP, TARGET_LOOP, PlantDesign, StudyDesign, ltr_loop_name
 from lqgltr.uncertain import feedback, ureal, uss
@@ -256,7 +256,8 @@ def closed_loops(pd: PlantDesign, P: Any | None = None,
 
     ``target``: the target loop (input side: state feedback ``u = -F x`` on ``(A, B, I)``; output
     side: the Kalman-filter loop ``C (sI - A)^{-1} L`` closed by ``I``); ``lqg`` and ``ltr``: the
-    plant under ``u = -K y`` with the plain LQG and the chosen LQG/LTR compensators. The
+    plant under ``u = -K y`` with the plain LQG and the chosen LQG/LTR compensators (as
+    :class:`lqgltr.lti.SystemData`, the matrices of the design's ``control.StateSpace``). The
     compensators are the designed, certain ones; only the plant is uncertain. ``keys``: the loops
     to build (default all three).
     """
@@ -272,8 +273,10 @@ def closed_loops(pd: PlantDesign, P: Any | None = None,
         Kt = np.eye(P.noutputs)
     if "target" in keys:
         loops["target"] = (feedback(Pt, Kt), Pt, Kt)
-    for key, K in (("lqg", pd.lqg.controllers[0]), ("ltr", pd.controller)):
+    for key, res, i in (("lqg", pd.lqg, 0), ("ltr", pd.ltr, pd.choice.index)):
         if key in keys:
+            # the compensator's arrays, as its control.StateSpace holds them (none is built)
+            K = SystemData(*res.controller_matrices(i), pd.dt)
             loops[key] = (feedback(P, K), P, K)
     return loops
 
@@ -318,7 +321,10 @@ def _boundary(pd: PlantDesign, values: Mapping[str, float], key: str) -> float:
 
 def _nominal_alpha(P: Any, K: Any, side: str) -> float:
     """Multiloop disk margin (skew 0) of the nominal loop ``K P`` (input) or ``P K`` (output)."""
-    Ks = K if isinstance(K, control.StateSpace) else control.ss([], [], [], np.asarray(K, dtype=float), P.dt)
+    if isinstance(K, SystemData):
+        Ks = control.ss(K.A, K.B, K.C, K.D, P.dt)
+    else:
+        Ks = K if isinstance(K, control.StateSpace) else control.ss([], [], [], np.asarray(K, dtype=float), P.dt)
     L = Ks * P if side == "input" else P * Ks
     return float(disk_margins(L).multiloop.alpha)
 
