@@ -301,8 +301,8 @@ def _boundaries(pd: PlantDesign, points: Sequence[Mapping[str, float]], key: str
         Acl = A - B @ np.asarray(pd.target.K, dtype=float) if pd.data.side == "input" else \
             A - np.asarray(pd.target.L, dtype=float)[None] @ C[None]
     else:
-        K = pd.lqg.controllers[0] if key == "lqg" else pd.controller
-        Ak, Bk, Ck, Dk = (np.asarray(M, dtype=float) for M in (K.A, K.B, K.C, K.D))
+        res, i = (pd.lqg, 0) if key == "lqg" else (pd.ltr, pd.choice.index)
+        Ak, Bk, Ck, Dk = (np.asarray(M, dtype=float) for M in res.controller_matrices(i))
         # u = -K y, y = C x + D u: u = -E (Dk C x + Ck xk), E = (I + Dk D)^-1
         Ek = np.linalg.inv(np.eye(m) + Dk @ D)
         top = np.concatenate([A - B @ (Ek @ Dk @ C), -B @ (Ek @ Ck)], axis=2)
