@@ -107,3 +107,25 @@ def test_study_robustness_in_workers_gives_the_same_records():
         with pytest.raises(lqgltr.InputError) as err:
             study_robustness(design, workers=bad)
         assert err.value.argument == "workers"
+
+
+def test_the_robust_analyses_load_no_python_control():
+    """An uncertain plant closed by a compensator given as matrices (lti.SystemData, as the study
+    closes its loops) is analysed by robstab without importing python-control (about 1 s of CPU
+    per process); reading ``usys.lft`` or ``usys.nominal`` builds python-control systems, and loads
+    it then."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, numpy as np, lqgltr\n"
+        "from lqgltr.lti import SystemData\n"
+        "a = lqgltr.ureal('a', -1.0, percent=30)\n"
+        "P = lqgltr.uss(lqgltr.umat([[a, 1.0], [0.0, -2.0]]), [[0.0], [1.0]], [[1.0, 0.0]], 0.0)\n"
+        "K = SystemData(np.array([[-3.0]]), np.array([[1.0]]), np.array([[2.0]]), np.array([[0.5]]), None)\n"
+        "r = lqgltr.robstab(lqgltr.feedback(P, K))\n"
+        "assert r.lower > 0\n"
+        "print('control' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split()[-1] == "False", out.stdout

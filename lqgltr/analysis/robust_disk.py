@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import minimize
 
-from lqgltr.lti import FreqResponse
+from lqgltr.lti import FreqResponse, SystemData
 from lqgltr.analysis.diskmargin import disk_gain_phase, disk_margins
 from lqgltr.analysis.mu import _mu_upper_peak
 from lqgltr.analysis.robust_dg import Scaling, dg_alpha
@@ -236,7 +236,7 @@ def _side(P_unc: USS, K: Any, side: str, skew: float, omega: Any, loop_at_a_time
         worst = P.values(d)
         key = tuple(sorted(worst.items()))
         if key not in cache:  # the exact margins of the worst loop (SPG20 via disk_margins)
-            cache[key] = disk_margins(L.usubs(worst), skew=skew)
+            cache[key] = disk_margins(SystemData(*L.matrices_at(worst), L.dt), skew=skew)
         res = cache[key]
         margin = res.loop_at_a_time[channel] if channel is not None else res.multiloop
         upper = float(margin.alpha)
