@@ -45,7 +45,10 @@ e.g. ``git archive 276715e | tar -x -C /tmp/base``), alternating with this tree;
 of :func:`lqgltr.robust_study.study_robustness` per run (min and median per tree, and their ratio;
 CPU, not wall, since the machine is shared) and whether the two records (``PlantRobustness.to_dict``
 of every plant, as ``design.json`` and ``results.json`` hold them) are the same bytes. ``--profile``
-prints the cProfile summary of one run, grouped by where the time goes.
+prints the cProfile summary of one run, grouped by where the time goes. Measured 22 Dec 2026
+(2 cores shared by seven agents), against 276715e: design's margin 1.91 -> 1.41 s CPU (17 -> 13
+AB13MD calls), the section 6.29 -> 4.96 s (62 -> 50), the records the same bytes
+(docs/robust.md, "The same numbers for less CPU").
 """
 
 from __future__ import annotations
