@@ -72,8 +72,13 @@ def test_feedback_names_the_bad_part():
     _raises("sys2", lqgltr.feedback, control.ss(-1, 1, 1, 0), "x")
     _raises("sys2", lqgltr.feedback, P, "x")
     _raises("sign", lqgltr.feedback, P, 1, sign=2)
-    # certain parts still go to python-control
+    # certain parts still go to python-control (matrices as lti.SystemData too)
     cl = lqgltr.feedback(control.ss(-1, 1, 1, 0), 2.0)
+    assert isinstance(cl, control.StateSpace)
+    assert np.linalg.eigvals(np.asarray(cl.A)) == pytest.approx([-3.0])
+    from lqgltr.lti import SystemData
+    G = SystemData(np.array([[-1.0]]), np.array([[1.0]]), np.array([[1.0]]), np.array([[0.0]]), None)
+    cl = lqgltr.feedback(G, 2.0)
     assert isinstance(cl, control.StateSpace)
     assert np.linalg.eigvals(np.asarray(cl.A)) == pytest.approx([-3.0])
 

@@ -351,6 +351,7 @@ def feedback(sys1: Any, sys2: Any = 1, sign: int = -1) -> Any:
     if not isinstance(sys1, (USS, UMatrix)) and not isinstance(sys2, (USS, UMatrix)):
         _certain_part(sys1, "sys1")
         _certain_part(sys2, "sys2")
+        sys1, sys2 = (x.ss() if isinstance(x, SystemData) else x for x in (sys1, sys2))
         return control.feedback(sys1, sys2, sign=sign)
     g1 = as_uss(sys1, "sys1", getattr(sys2, "dt", None) or None)
     g2 = _scalar_promote(as_uss(sys2, "sys2", g1.dt), g1.noutputs)
