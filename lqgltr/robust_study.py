@@ -25,24 +25,31 @@ uncertainty". See ``docs/robust.md``, "In a study".
 
 from __future__ import annotations
 
+import concurrent.futures
+import multiprocessing
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 import scipy.linalg
 
+from lqgltr._lazy import lazy_module
 from lqgltr.analysis import disk_margins
 from lqgltr.analysis.robust import robstab
 from lqgltr.analysis.robust_disk import wcdiskmargin
 from lqgltr.config import ResolvedPlant
-from lqgltr.design.discrete import c2d
 from lqgltr.errors import InputError
+from lqgltr.lti import SystemData, c2d_matrices
 from lqgltr.models import model_parameters
 from lqgltr.study import LQG_LOOP, TARGET_LOOP, PlantDesign, StudyDesign, ltr_loop_name
 from lqgltr.uncertain import feedback, ureal, uss
 from lqgltr.uncertain.matrices import umat
+
+if TYPE_CHECKING:
+    import control
+else:  # loaded when a python-control system is built (plant_at, the nominal disk margin)
+    control = lazy_module("control")
 
 __all__ = ["LoopRobustness", "PlantRobustness", "closed_loops", "plant_at", "plant_robustness", "study_robustness",
            "uncertain_plant", "uncertain_zoh"]
@@ -104,6 +111,11 @@ def plant_at(d: ResolvedPlant, values: Mapping[str, float]) -> control.StateSpac
     left out stay nominal), in floats: the model's coefficient map and the entry offsets that
     :func:`uncertain_plant` builds uncertain (``uncertain_plant(d).usubs(values)``, without the
     cost of the uncertain arithmetic)."""
+    return control.ss(*_plant_matrices(d, values))
+
+
+def _plant_matrices(d: ResolvedPlant, values: Mapping[str, float]) -> tuple[np.ndarray, ...]:
+    """``(A, B, C, D)`` of :func:`plant_at` (arrays, without python-control)."""
     vals = {u.name: float(values.get(u.name, u.nominal)) for u in d.uncertainty}
     A, B, C = np.array(d.A, dtype=float), np.array(d.B, dtype=float), np.array(d.C, dtype=float)
     coeffs = {u.name: vals[u.name] for u in d.uncertainty if u.entry is None}
@@ -117,7 +129,7 @@ def plant_at(d: ResolvedPlant, values: Mapping[str, float]) -> control.StateSpac
         if u.entry is not None:
             k, i, j = u.entry
             mats[k][i, j] += vals[u.name] - u.nominal
-    return control.ss(mats["A"], mats["B"], mats["C"], np.array(d.D, dtype=float))
+    return mats["A"], mats["B"], mats["C"], np.array(d.D, dtype=float)
 
 
 def uncertain_zoh(P: Any, dt: float) -> Any:
@@ -135,11 +147,11 @@ def uncertain_zoh(P: Any, dt: float) -> Any:
     eye = np.eye(n + m)
     Dm = -0.5 * X + (X @ X) * (1.0 / 12.0) + eye
     E = X @ Dm.inv() + eye
-    nom = P.nominal
-    exact = c2d(control.ss(nom.A, nom.B, nom.C, nom.D), float(dt))
+    S0 = P.S.nominal  # [[A, B], [C, D]] at the nominal
+    exact_A, exact_B, _, _ = c2d_matrices(S0[:n, :n], S0[:n, n:], S0[n:, :n], S0[n:, n:], float(dt), "zoh")
     Epade0 = E.nominal
-    Phi = E[:n, :n] + (np.asarray(exact.A) - Epade0[:n, :n])
-    Gam = E[:n, n:] + (np.asarray(exact.B) - Epade0[:n, n:])
+    Phi = E[:n, :n] + (np.asarray(exact_A) - Epade0[:n, :n])
+    Gam = E[:n, n:] + (np.asarray(exact_B) - Epade0[:n, n:])
     return uss(Phi, Gam, P.C, P.D, dt=float(dt))
 
 
@@ -244,7 +256,8 @@ def closed_loops(pd: PlantDesign, P: Any | None = None,
 
     ``target``: the target loop (input side: state feedback ``u = -F x`` on ``(A, B, I)``; output
     side: the Kalman-filter loop ``C (sI - A)^{-1} L`` closed by ``I``); ``lqg`` and ``ltr``: the
-    plant under ``u = -K y`` with the plain LQG and the chosen LQG/LTR compensators. The
+    plant under ``u = -K y`` with the plain LQG and the chosen LQG/LTR compensators (as
+    :class:`lqgltr.lti.SystemData`, the matrices of the design's ``control.StateSpace``). The
     compensators are the designed, certain ones; only the plant is uncertain. ``keys``: the loops
     to build (default all three).
     """
@@ -260,8 +273,10 @@ def closed_loops(pd: PlantDesign, P: Any | None = None,
         Kt = np.eye(P.noutputs)
     if "target" in keys:
         loops["target"] = (feedback(Pt, Kt), Pt, Kt)
-    for key, K in (("lqg", pd.lqg.controllers[0]), ("ltr", pd.controller)):
+    for key, res, i in (("lqg", pd.lqg, 0), ("ltr", pd.ltr, pd.choice.index)):
         if key in keys:
+            # the compensator's arrays, as its control.StateSpace holds them (none is built)
+            K = SystemData(*res.controller_matrices(i), pd.dt)
             loops[key] = (feedback(P, K), P, K)
     return loops
 
@@ -271,11 +286,11 @@ def _boundaries(pd: PlantDesign, points: Sequence[Mapping[str, float]], key: str
     ``points`` (parameter values): the float plant (:func:`plant_at`), its exact ZOH equivalent
     for a sampled design (``expm`` of ``[[A, B], [0, 0]] T``, batched over the points), and the
     loop's certain compensator."""
-    plants = [plant_at(pd.data, v) for v in points]
-    A = np.stack([np.asarray(P.A, dtype=float) for P in plants])
-    B = np.stack([np.asarray(P.B, dtype=float) for P in plants])
-    C = np.asarray(plants[0].C, dtype=float)
-    D = np.asarray(plants[0].D, dtype=float)
+    plants = [_plant_matrices(pd.data, v) for v in points]
+    A = np.stack([np.asarray(P[0], dtype=float) for P in plants])
+    B = np.stack([np.asarray(P[1], dtype=float) for P in plants])
+    C = np.asarray(plants[0][2], dtype=float)
+    D = np.asarray(plants[0][3], dtype=float)
     n, m = B.shape[1], B.shape[2]
     if pd.dt is not None:
         X = np.zeros((len(plants), n + m, n + m))
@@ -286,8 +301,8 @@ def _boundaries(pd: PlantDesign, points: Sequence[Mapping[str, float]], key: str
         Acl = A - B @ np.asarray(pd.target.K, dtype=float) if pd.data.side == "input" else \
             A - np.asarray(pd.target.L, dtype=float)[None] @ C[None]
     else:
-        K = pd.lqg.controllers[0] if key == "lqg" else pd.controller
-        Ak, Bk, Ck, Dk = (np.asarray(M, dtype=float) for M in (K.A, K.B, K.C, K.D))
+        res, i = (pd.lqg, 0) if key == "lqg" else (pd.ltr, pd.choice.index)
+        Ak, Bk, Ck, Dk = (np.asarray(M, dtype=float) for M in res.controller_matrices(i))
         # u = -K y, y = C x + D u: u = -E (Dk C x + Ck xk), E = (I + Dk D)^-1
         Ek = np.linalg.inv(np.eye(m) + Dk @ D)
         top = np.concatenate([A - B @ (Ek @ Dk @ C), -B @ (Ek @ Ck)], axis=2)
@@ -306,7 +321,10 @@ def _boundary(pd: PlantDesign, values: Mapping[str, float], key: str) -> float:
 
 def _nominal_alpha(P: Any, K: Any, side: str) -> float:
     """Multiloop disk margin (skew 0) of the nominal loop ``K P`` (input) or ``P K`` (output)."""
-    Ks = K if isinstance(K, control.StateSpace) else control.ss([], [], [], np.asarray(K, dtype=float), P.dt)
+    if isinstance(K, SystemData):
+        Ks = control.ss(K.A, K.B, K.C, K.D, P.dt)
+    else:
+        Ks = K if isinstance(K, control.StateSpace) else control.ss([], [], [], np.asarray(K, dtype=float), P.dt)
     L = Ks * P if side == "input" else P * Ks
     return float(disk_margins(L).multiloop.alpha)
 
@@ -369,14 +387,50 @@ def plant_robustness(pd: PlantDesign, *, loops: Sequence[str] = LOOP_KEYS, disk:
             ray=_ray(pd, dest, key) if dest else ((), ())))
     disc = None if pd.dt is None else (f"zero-order hold at {1.0 / pd.dt:g} Hz: Padé [{PADE_ORDER}/{PADE_ORDER}] "
                                        "of the uncertain ZOH map, exact at the nominal")
-    reps = {name: int(r) for name, r in P.lft[1]}
+    reps = {name: int(r) for name, r in P.lft_matrices[-1]}
     return PlantRobustness(plant=pd.name, side=side, box=tuple(pd.data.uncertainty), loops=tuple(out),
                            discretization=disc, repetitions=reps)
 
 
+#: What a forked worker of :func:`study_robustness` analyses: (plants, loops, disk).
+_WORK: tuple[tuple[PlantDesign, ...], tuple[str, ...], bool] | None = None
+
+
+def _plant_job(i: int) -> PlantRobustness:
+    """:func:`plant_robustness` of plant ``i`` of :data:`_WORK` (in a forked worker)."""
+    assert _WORK is not None
+    plants, loops, disk = _WORK
+    return plant_robustness(plants[i], loops=loops, disk=disk)
+
+
 def study_robustness(design: StudyDesign, *, loops: Sequence[str] = LOOP_KEYS,
-                     disk: bool = True) -> tuple[PlantRobustness, ...]:
-    """:func:`plant_robustness` of every plant of ``design`` that has an ``uncertainty:`` box."""
+                     disk: bool = True, workers: int = 1) -> tuple[PlantRobustness, ...]:
+    """:func:`plant_robustness` of every plant of ``design`` that has an ``uncertainty:`` box.
+
+    Parameters
+    ----------
+    design : StudyDesign
+    loops, disk
+        As :func:`plant_robustness`.
+    workers : int
+        Processes for the plants (default 1: in this process). With more, the plants are
+        analysed in forked workers, at most one per plant; each runs the same computation, so the
+        results are the same (with BLAS pinned to one thread, as the benchmarks and the CLI run).
+        Where ``fork`` is not available the plants run in this process.
+    """
+    global _WORK
     if not isinstance(design, StudyDesign):
         raise InputError("design", f"expected a StudyDesign, got {type(design).__name__}")
-    return tuple(plant_robustness(pd, loops=loops, disk=disk) for pd in design.plants if pd.data.uncertainty)
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise InputError("workers", f"must be a positive integer, got {workers!r}")
+    plants = tuple(pd for pd in design.plants if pd.data.uncertainty)
+    n = min(workers, len(plants))
+    if n <= 1 or "fork" not in multiprocessing.get_all_start_methods():
+        return tuple(plant_robustness(pd, loops=loops, disk=disk) for pd in plants)
+    _WORK = (plants, tuple(loops), bool(disk))
+    try:
+        ctx = multiprocessing.get_context("fork")
+        with concurrent.futures.ProcessPoolExecutor(max_workers=n, mp_context=ctx) as pool:
+            return tuple(pool.map(_plant_job, range(len(plants))))
+    finally:
+        _WORK = None

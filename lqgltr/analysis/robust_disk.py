@@ -27,15 +27,15 @@ from typing import Any
 import numpy as np
 from scipy.optimize import minimize
 
-from lqgltr.lti import FreqResponse
+from lqgltr.lti import FreqResponse, SystemData
 from lqgltr.analysis.diskmargin import disk_gain_phase, disk_margins
-from lqgltr.analysis.mu import _mu_upper_batch
+from lqgltr.analysis.mu import _mu_upper_peak
 from lqgltr.analysis.robust_dg import Scaling, dg_alpha
 from lqgltr.analysis.robust import RobStabResult, robstab
 from lqgltr.analysis.robust_mu import Structure, balanced_upper, freq_grid, mu_upper_scaled, round_out
 from lqgltr.analysis.robust_search import Pieces, pieces
 from lqgltr.errors import InputError
-from lqgltr.uncertain.systems import USS, as_uss, feedback
+from lqgltr.uncertain.systems import USS, as_system, as_uss, feedback
 
 __all__ = ["WCDiskMargin", "WCDiskMargins", "WCDiskMarginsIO", "wcdiskmargin"]
 
@@ -151,15 +151,26 @@ def _alpha_bound(Hw: np.ndarray, q: int, chans: list[int], alpha0: float, reps: 
             if best <= 0.0:
                 return 0.0
         return best
+    # Each row's balanced bound depends on alpha only, and its certified alpha on the scaling
+    # only (both are evaluated row by row): they are kept, and computed again only for a new
+    # alpha or a new scaling.
     open_ = np.ones(Ms.shape[0], dtype=bool)
+    cu, cu_alpha = np.full(Ms.shape[0], -math.inf), math.nan
+    cert, ncert = np.full(Ms.shape[0], -math.inf), 0  # best certified alpha of the first ncert scalings
     while np.any(open_):
-        cu = np.full(Ms.shape[0], -math.inf)
-        cu[open_] = balanced_upper(at(Ms[open_], best), s)
+        if best != cu_alpha:
+            cu = np.full(Ms.shape[0], -math.inf)
+            cu[open_] = balanced_upper(at(Ms[open_], best), s)
+            cu_alpha = best
+        else:
+            cu[~open_] = -math.inf
         open_ &= cu >= 1.0  # the complex bound certifies alpha there
-        for S in known:
+        for S in known[ncert:]:
             if np.any(open_):
                 sel = np.flatnonzero(open_)
-                open_[sel[dg_alpha(Ms[sel], S, q) >= best]] = False
+                cert[sel] = np.maximum(cert[sel], dg_alpha(Ms[sel], S, q))
+        ncert = len(known)
+        open_ &= ~(cert >= best)  # a known scaling certifies alpha there
         if not np.any(open_):
             break
         i = int(np.argmax(np.where(open_, cu, -math.inf)))
@@ -174,19 +185,20 @@ def _witness_alpha(P: Pieces, d: np.ndarray, w: np.ndarray, chans: list[int]) ->
     """Disk margin of ``M(delta)`` on the grid: ``1/max|M_ii|`` or ``1/max mu_complex``."""
     if P.abscissa(d) >= 0.0:  # the closed loop at delta is already unstable
         return 0.0
-    S = P.usys.usubs(P.values(d))
-    Mw = FreqResponse(np.asarray(S.A), np.asarray(S.B), np.asarray(S.C), np.asarray(S.D), P.dt)(w)
+    Mw = FreqResponse(*P.usys.matrices_at(P.values(d)), P.dt)(w)
     sub = Mw[:, chans][:, :, chans]
     if len(chans) == 1:
         peak = float(np.max(np.abs(sub[:, 0, 0])))
     else:
-        peak = float(np.max(_mu_upper_batch(sub)[0]))
+        peak = _mu_upper_peak(sub)  # max of the optimized complex-mu curve
     return 1.0 / peak if peak > 0 else math.inf
 
 
 def _search(P: Pieces, w: np.ndarray, chans: list[int]) -> np.ndarray:
     """Box point minimizing the grid disk margin: vertices and centre, then Nelder-Mead."""
     m = len(P.names)
+    if m == 0:  # a certain plant: the worst case is the nominal
+        return np.zeros(0)
     if m <= 6:
         starts = [np.array(v) for v in np.array(np.meshgrid(*[[-1.0, 1.0]] * m, indexing="ij")).reshape(m, -1).T]
     else:
@@ -224,7 +236,7 @@ def _side(P_unc: USS, K: Any, side: str, skew: float, omega: Any, loop_at_a_time
         worst = P.values(d)
         key = tuple(sorted(worst.items()))
         if key not in cache:  # the exact margins of the worst loop (SPG20 via disk_margins)
-            cache[key] = disk_margins(L.usubs(worst), skew=skew)
+            cache[key] = disk_margins(SystemData(*L.matrices_at(worst), L.dt), skew=skew)
         res = cache[key]
         margin = res.loop_at_a_time[channel] if channel is not None else res.multiloop
         upper = float(margin.alpha)
@@ -287,7 +299,11 @@ def wcdiskmargin(P_unc: Any, K: Any, *, side: str = "both", skew: float = 0.0, o
             raise InputError(name, f"must be True or False, got {flag!r}")
     if stability is not None and not isinstance(stability, RobStabResult):
         raise InputError("stability", f"expected a RobStabResult (lqgltr.robstab), got {type(stability).__name__}")
-    Pu = as_uss(P_unc, "P_unc")
+    Pu = as_system(P_unc, "P_unc")
+    Ku = as_uss(K, "K", Pu.dt)
+    if (Ku.noutputs, Ku.ninputs) != (Pu.ninputs, Pu.noutputs) and (Ku.noutputs, Ku.ninputs) != (1, 1):
+        raise InputError("K", f"must have {Pu.ninputs} outputs and {Pu.noutputs} inputs (P_unc's inputs "
+                              f"and outputs), got {Ku.noutputs} and {Ku.ninputs}")
     kw = {"loop_at_a_time": loop_at_a_time, "rs": stability, "screening": screening}
     inp = _side(Pu, K, "input", float(skew), omega, **kw) if side in ("both", "input") else None
     out = _side(Pu, K, "output", float(skew), omega, **kw) if side in ("both", "output") else None

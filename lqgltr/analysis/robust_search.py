@@ -15,6 +15,7 @@ refined by Nelder-Mead on the direction (a local search on the box; Skogestad & 
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass
@@ -24,7 +25,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from lqgltr.uncertain.lft import expand
-from lqgltr.uncertain.systems import USS, as_uss
+from lqgltr.uncertain.systems import USS, as_system
 
 __all__ = ["Pieces", "pieces", "worst_direction"]
 
@@ -98,20 +99,33 @@ class Pieces:
         if self.q == 0:
             return np.full(k, self.abscissa(np.zeros(0)))
         dd = ds[:, self.rows]  # (k, q)
-        E = np.eye(self.q)[None] - self.Dzw[None] * dd[:, None, :]
+        E = self._eye - self.Dzw * dd[:, None, :]
         try:
-            X = np.linalg.solve(E, np.broadcast_to(self.Cz, (k, *self.Cz.shape)))
+            X = np.linalg.solve(E, self.Cz)  # Cz (q, n) broadcasts over the stack
         except np.linalg.LinAlgError:
             return np.array([self.abscissa(d) for d in ds])
-        Ak = self.A[None] + (self.Bw[None] * dd[:, None, :]) @ X
-        ok = np.all(np.isfinite(Ak), axis=(1, 2))
-        out = np.full(k, math.inf)
-        if np.any(ok):
-            lam = np.linalg.eigvals(Ak[ok])
-            out[ok] = np.max(np.abs(lam), axis=1) - 1.0 if self.dt else np.max(lam.real, axis=1)
-        if self.Dzw.any():
+        Ak = self.A + (self.Bw * dd[:, None, :]) @ X
+        ok = np.isfinite(Ak).all(axis=(1, 2))
+        if ok.all():
+            lam = np.linalg.eigvals(Ak)
+            out = np.abs(lam).max(axis=1) - 1.0 if self.dt else lam.real.max(axis=1)
+        else:
+            out = np.full(k, math.inf)
+            if ok.any():
+                lam = np.linalg.eigvals(Ak[ok])
+                out[ok] = np.abs(lam).max(axis=1) - 1.0 if self.dt else lam.real.max(axis=1)
+        if self._feedthrough:
             out[np.linalg.det(E) <= DET_MIN] = math.inf
         return out
+
+    @functools.cached_property
+    def _eye(self) -> np.ndarray:
+        return np.eye(self.q)
+
+    @functools.cached_property
+    def _feedthrough(self) -> bool:
+        """``Dzw`` nonzero: the LFT can lose well-posedness (checked by ``det(I - Dzw Delta)``)."""
+        return bool(self.Dzw.any())
 
     def boundary_pole(self, d: np.ndarray) -> complex:
         """The pole of ``A(delta)`` closest to the boundary (largest abscissa)."""
@@ -135,18 +149,55 @@ class Pieces:
 
 
 def pieces(usys: Any, name: str = "usys") -> Pieces:
-    """Split an uncertain system's LFT (a certain system gives ``q = 0``)."""
-    if not isinstance(usys, USS):
-        usys = as_uss(usys, name)  # a python-control system or a static gain; else InputError
-    H, blocks = usys.lft
+    """Split an uncertain system's LFT (a certain system gives ``q = 0``); anything but a USS or
+    a python-control system with states raises :class:`~lqgltr.errors.InputError` naming ``name``."""
+    usys = as_system(usys, name)
+    *H, blocks = usys.lft_matrices
     q = sum(r for _, r in blocks)
-    A, B, C, D = (np.asarray(X, dtype=float) for X in (H.A, H.B, H.C, H.D))
+    A, B, C, D = (np.asarray(X, dtype=float) for X in H)
     n = A.shape[0]
     B, C = B.reshape(n, -1), C.reshape(-1, n)
     names = tuple(n_ for n_, _ in blocks)
     rows = np.array([names.index(x) for x in expand(blocks)], dtype=int)
     return Pieces(A, B[:, :q], B[:, q:], C[:q], C[q:], D[:q, :q], D[:q, q:], D[q:, :q], D[q:, q:],
                   names, rows, usys.dt, usys)
+
+
+#: Most matrix entries (matrices x states^2) of one batched scan of :func:`first_hits`.
+SCAN_ENTRIES = 2_000_000
+
+
+def first_hits(P: Pieces, ds: np.ndarray, t_max: float, samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """The sampled scan of :func:`crossing` for every direction of a stack ``(k, names)`` at once:
+    ``ts = t_max (1..samples) / samples`` and per direction the index of the first ``ts`` at or
+    beyond the boundary (``samples`` where none is). Batched in chunks of :data:`SCAN_ENTRIES`;
+    every matrix is evaluated as :func:`crossing` evaluates it (same rows, same arithmetic)."""
+    ts = t_max * np.arange(1, samples + 1) / samples
+    ds = np.atleast_2d(np.asarray(ds, dtype=float))
+    per = max(1, SCAN_ENTRIES // max(1, samples * max(P.A.shape[0], P.q) ** 2))
+    first = np.full(ds.shape[0], samples, dtype=int)
+    for i0 in range(0, ds.shape[0], per):
+        chunk = ds[i0:i0 + per]
+        a = P.abscissas((ts[None, :, None] * chunk[:, None, :]).reshape(-1, ds.shape[1]))
+        hit = a.reshape(chunk.shape[0], samples) >= 0.0
+        first[i0:i0 + per] = np.where(hit.any(axis=1), np.argmax(hit, axis=1), samples)
+    return ts, first
+
+
+def bisect_crossing(P: Pieces, d: np.ndarray, lo: float, hi: float, rtol: float = T_RTOL) -> float:
+    """The bracket ``(lo, hi]`` of a boundary crossing along ``d`` (``A(lo d)`` inside, ``A(hi d)``
+    on or beyond) shrunk by batched 8-point sections (the first point beyond each time) to relative
+    width ``rtol``; returns the upper end."""
+    while hi - lo > rtol * hi:
+        tt = lo + (hi - lo) * np.arange(1, 9) / 9.0
+        a = P.abscissas(tt[:, None] * d[None, :])
+        hit = np.flatnonzero(a >= 0.0)
+        if hit.size:
+            j = int(hit[0])
+            lo, hi = (float(tt[j - 1]) if j else lo), float(tt[j])
+        else:
+            lo = float(tt[-1])
+    return hi
 
 
 def crossing(P: Pieces, d: np.ndarray, t_max: float, samples: int = 24, rtol: float = T_RTOL) -> float:
@@ -158,17 +209,29 @@ def crossing(P: Pieces, d: np.ndarray, t_max: float, samples: int = 24, rtol: fl
     if hit.size == 0:
         return math.inf
     i = int(hit[0])
-    lo, hi = (float(ts[i - 1]) if i else 0.0), float(ts[i])
-    while hi - lo > rtol * hi:
-        tt = lo + (hi - lo) * np.arange(1, 9) / 9.0
-        a = P.abscissas(tt[:, None] * d[None, :])
-        hit = np.flatnonzero(a >= 0.0)
-        if hit.size:
-            j = int(hit[0])
-            lo, hi = (float(tt[j - 1]) if j else lo), float(tt[j])
-        else:
-            lo = float(tt[-1])
-    return hi
+    return bisect_crossing(P, d, (float(ts[i - 1]) if i else 0.0), float(ts[i]), rtol)
+
+
+def _best_starts(P: Pieces, starts: list[np.ndarray], t_max: float, count: int, samples: int = 16,
+                 rtol: float = 1e-4) -> list[tuple[float, np.ndarray]]:
+    """The ``count`` smallest :func:`crossing` values of the starts (ascending; ties in start
+    order), without bisecting the others.
+
+    One batched scan (:func:`first_hits`) gives each start's first sampled index ``i`` beyond
+    the boundary; its crossing value then lies in ``(ts[i-1], ts[i]]``. Every start of a larger
+    index ``j > i`` has a value above ``ts[j-1] >= ts[i]``: strictly larger. So bisecting whole
+    index groups in increasing order until ``count`` values are known gives exactly the first
+    ``count`` entries of the sorted list of all values (the stable sort keeps ties in start
+    order, and ties occur within a group only)."""
+    ts, first = first_hits(P, np.array(starts), t_max, samples)
+    out: list[tuple[float, np.ndarray]] = []
+    for i in np.unique(first[first < samples]):
+        if len(out) >= count:
+            break
+        lo, hi = (float(ts[i - 1]) if i else 0.0), float(ts[i])
+        out += [(bisect_crossing(P, starts[k], lo, hi, rtol), starts[k]) for k in np.flatnonzero(first == i)]
+    out.sort(key=lambda x: x[0])
+    return out[:count]
 
 
 def _unit(x: np.ndarray) -> np.ndarray:
@@ -191,10 +254,10 @@ def worst_direction(P: Pieces, t_max: float, refine: int = 2, maxiter: int = 150
     """Smallest destabilizing size ``t*`` and direction ``d*`` (``inf`` when none is found within
     ``t_max``): vertex/axis starts, then Nelder-Mead on the direction from the ``refine`` best."""
     m = len(P.names)
-    scored = [(crossing(P, d, t_max, samples=16, rtol=1e-4), d) for d in _starts(m)]
-    scored.sort(key=lambda x: x[0])
+    # the best starts of the sorted crossing values of every start (the others are not bisected)
+    scored = _best_starts(P, _starts(m), t_max, max(1, refine if m <= 4 else 1))
     best_t, best_d = math.inf, np.ones(m)
-    for t0, d0 in scored[: max(1, refine if m <= 4 else 1)]:
+    for t0, d0 in scored:
         if not math.isfinite(t0):
             continue
         cap = min(t_max, 1.5 * t0)

@@ -15,18 +15,32 @@ discrete (``dt > 0``) time.
 
 from __future__ import annotations
 
+import functools
+import sys
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 
-from lqgltr.lti import check_dt, same_dt, sampled_ss_data
+from lqgltr._lazy import lazy_module
+from lqgltr.lti import SystemData, check_dt, same_dt, sampled_ss_data
 from lqgltr.errors import InputError
 from lqgltr.uncertain.matrices import UMatrix, as_umatrix, normalized, umat
 from lqgltr.uncertain import lft as _lft
 
-__all__ = ["USS", "as_uss", "feedback", "lft", "usample", "uss", "usubs"]
+if TYPE_CHECKING:
+    import control
+else:  # loaded when a python-control system is built: the analyses work on arrays
+    control = lazy_module("control")
+
+__all__ = ["USS", "as_system", "as_uss", "feedback", "lft", "usample", "uss", "usubs"]
+
+
+def _is_control(x: Any) -> bool:
+    """``x`` is a python-control ``StateSpace`` or ``TransferFunction`` (without loading
+    python-control: such an object exists only once it is loaded)."""
+    mod = sys.modules.get("control")
+    return mod is not None and isinstance(x, (mod.StateSpace, mod.TransferFunction))
 
 
 class USS:
@@ -42,6 +56,9 @@ class USS:
         the system is ``F_u(H, Delta)``, ``Delta`` in normalized units (``[-1, 1]`` the box).
     nstates, ninputs, noutputs : int
     dt : float or None
+
+    A USS is immutable: its parts ``A``, ``B``, ``C``, ``D`` (each a structured reduction of the
+    system matrix) and ``lft`` are computed once, when first read.
     """
 
     __array_ufunc__ = None
@@ -52,22 +69,22 @@ class USS:
         self.ninputs = S.shape[1] - self.nstates
 
     # ---------------------------------------------------------------- parts
-    @property
+    @functools.cached_property
     def A(self) -> UMatrix:
         n = self.nstates
         return self.S[:n, :n]
 
-    @property
+    @functools.cached_property
     def B(self) -> UMatrix:
         n = self.nstates
         return self.S[:n, n:]
 
-    @property
+    @functools.cached_property
     def C(self) -> UMatrix:
         n = self.nstates
         return self.S[n:, :n]
 
-    @property
+    @functools.cached_property
     def D(self) -> UMatrix:
         n = self.nstates
         return self.S[n:, n:]
@@ -80,8 +97,14 @@ class USS:
     def nominal(self) -> control.StateSpace:
         return self._ss(self.S.nominal)
 
-    @property
+    @functools.cached_property
     def lft(self) -> tuple[control.StateSpace, _lft.Blocks]:
+        A, B, C, D, blocks = self.lft_matrices
+        return control.ss(A, B, C, D, 0 if self.dt is None else self.dt), blocks
+
+    @functools.cached_property
+    def lft_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, _lft.Blocks]:
+        """``(A, B, C, D, blocks)`` of :attr:`lft` as arrays (without python-control)."""
         M, blocks = self.S.lft
         q, n = sum(r for _, r in blocks), self.nstates
         # rows of M: [z; x'; y], columns: [w; x; u]  ->  H: states x, inputs [w; u], outputs [z; y]
@@ -90,7 +113,7 @@ class USS:
         B = np.hstack([M[x, z], M[x, y]])
         C = np.vstack([M[z, x], M[y, x]])
         D = np.block([[M[z, z], M[z, y]], [M[y, z], M[y, y]]])
-        return control.ss(A, B, C, D, 0 if self.dt is None else self.dt), blocks
+        return A, B, C, D, blocks
 
     def _ss(self, S: np.ndarray) -> control.StateSpace:
         n = self.nstates
@@ -99,6 +122,12 @@ class USS:
     def usubs(self, values: Mapping[str, float]) -> control.StateSpace:
         """The system at actual parameter values (missing names at nominal)."""
         return self._ss(self.S.usubs(values))
+
+    def matrices_at(self, values: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(A, B, C, D)`` of :meth:`usubs` as arrays, without building a ``control.StateSpace``
+        (the searches over the box evaluate thousands of points)."""
+        S, n = self.S.usubs(values), self.nstates
+        return tuple(np.ascontiguousarray(X, dtype=float) for X in (S[:n, :n], S[:n, n:], S[n:, :n], S[n:, n:]))
 
     def sample(self, n: int, seed: Any = None) -> list[tuple[dict[str, float], control.StateSpace]]:
         """``n`` systems at parameters drawn uniformly in the normalized box (MATLAB ``usample``).
@@ -205,13 +234,34 @@ def uss(A: Any, B: Any, C: Any, D: Any, dt: Any = None) -> USS:
 
 
 def as_uss(x: Any, name: str, dt: float | None = None) -> USS:
-    """A USS from a USS, a python-control system, or a (possibly uncertain) static gain."""
+    """A USS from a USS, a python-control system, a :class:`lqgltr.lti.SystemData`, or a
+    (possibly uncertain) static gain."""
     if isinstance(x, USS):
         return x
-    if isinstance(x, (control.StateSpace, control.TransferFunction)):
+    if _is_control(x) or isinstance(x, SystemData):
         A, B, C, D, xdt = sampled_ss_data(name, x)
         return _make(A, B, C, D, A.shape[0], xdt)
     return USS(as_umatrix(x, name), 0, dt)
+
+
+def as_system(x: Any, name: str) -> USS:
+    """A USS from a USS or a python-control system with at least one state: the argument of an
+    analysis over time or frequency. A number, an array, an uncertain matrix or anything else
+    raises :class:`InputError` naming ``name``."""
+    if not (isinstance(x, (USS, SystemData)) or _is_control(x)):
+        raise InputError(name, "must be an uncertain system (lqgltr.uss) or a python-control system, "
+                               f"got {type(x).__name__}")
+    g = as_uss(x, name)
+    if g.nstates == 0:
+        raise InputError(name, "is a static gain (no states): there is no dynamics to analyse")
+    return g
+
+
+def _certain_part(x: Any, name: str) -> None:
+    """Check one certain part of :func:`feedback` (a python-control system, a number or a real
+    matrix), so that python-control is never handed a string or an object it rejects."""
+    if not (_is_control(x) or isinstance(x, SystemData)):
+        as_umatrix(x, name)  # raises InputError naming ``name``
 
 
 def _dt(a: USS, b: USS) -> float | None:
@@ -299,6 +349,9 @@ def feedback(sys1: Any, sys2: Any = 1, sign: int = -1) -> Any:
     if sign not in (-1, 1) or isinstance(sign, bool):
         raise InputError("sign", f"must be -1 or 1, got {sign!r}")
     if not isinstance(sys1, (USS, UMatrix)) and not isinstance(sys2, (USS, UMatrix)):
+        _certain_part(sys1, "sys1")
+        _certain_part(sys2, "sys2")
+        sys1, sys2 = (x.ss() if isinstance(x, SystemData) else x for x in (sys1, sys2))
         return control.feedback(sys1, sys2, sign=sign)
     g1 = as_uss(sys1, "sys1", getattr(sys2, "dt", None) or None)
     g2 = _scalar_promote(as_uss(sys2, "sys2", g1.dt), g1.noutputs)
