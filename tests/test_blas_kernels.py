@@ -124,3 +124,21 @@ def test_pendulum_design_prints_the_same_digits_under_every_kernel(kernels, tmp_
     for kernel, res in zip(kernels[1:], results[1:]):
         assert res[0] == results[0][0], f"printed design differs under {kernel}"
         assert res[1] == results[0][1], f"design.json differs under {kernel}"
+
+
+def test_remus_simulate_writes_the_same_bytes_under_two_kernels(kernels, tmp_path):
+    """``lqgltr simulate`` of the paper's study (the twelve Table 1 missions, the leader's turning
+    radius) writes the same results.json and trajectories.npz under two kernels: the compensators
+    reach the missions on the handover quantum (``lqgltr.mission.setup.HANDOVER_DIGITS``).
+    Without it the files differed (results.json from its second line: the turning radius
+    5.026607940027127 m against ...114 m)."""
+    outs = []
+    for kernel in kernels[:2]:
+        out = tmp_path / kernel
+        text = _run(kernel, "simulate", str(STUDIES / "remus_platoon.yaml"), "--out", str(out))
+        outs.append((text.replace(str(out), "<out>"), _files(out)))
+    (ta, a), (tb, b) = outs
+    assert set(a) == {"results.json", "trajectories.npz"}
+    assert ta == tb
+    diff = _differences(a, b)
+    assert not diff, f"files differ between OPENBLAS_CORETYPE={kernels[0]} and {kernels[1]}: {diff}"

@@ -53,7 +53,40 @@ def check_inputs(spec: Any, controllers: Any, scenario: Any, current: Any) -> Mi
     return spec
 
 
+#: Significant digits of the compensator matrices the vehicles run, each matrix rounded on the
+#: quantum of its largest entry (:func:`handover_matrix`). The design's last bits follow the BLAS
+#: kernel (the REMUS study's compensators differ by up to 1.5e-13 of each matrix's largest entry
+#: between ``OPENBLAS_CORETYPE=Haswell`` and ``Sandybridge``), and a mission can amplify that: on
+#: the nonlinear plant a 1e-9 change of the compensator moves a follower's sigma_tr by 6 %
+#: (docs/reliability.md). On this quantum every kernel hands the missions the same numbers, so
+#: ``lqgltr simulate`` writes the same ``results.json`` and ``trajectories.npz`` bytes on any CPU.
+HANDOVER_DIGITS = 9
+
+
+def handover_matrix(X: np.ndarray, digits: int = HANDOVER_DIGITS) -> np.ndarray:
+    """``X`` rounded to ``digits`` significant digits of its largest entry (entries below that
+    quantum become 0): the compensator as the vehicle runs it (:data:`HANDOVER_DIGITS`).
+
+    Elementwise IEEE arithmetic only (no BLAS), so equal inputs give equal outputs on any CPU, and
+    inputs that differ by far less than the quantum give equal outputs unless an entry lies
+    within that difference of a rounding boundary.
+
+    >>> handover_matrix(np.array([[1.0 + 3e-13, 2e-11], [0.5, -0.25]]))
+    array([[ 1.  ,  0.  ],
+           [ 0.5 , -0.25]])
+    """
+    X = np.asarray(X, dtype=float)
+    m = float(np.max(np.abs(X))) if X.size else 0.0
+    if m == 0.0 or not math.isfinite(m):
+        return X.copy()
+    q = 10.0 ** (math.floor(math.log10(m)) - (digits - 1))
+    return np.round(X / q) * q
+
+
 def compensators(spec: MissionSpec, ctl: MissionControllers, V: int) -> L.Compensators:
+    """The per-vehicle compensators of the kernel (leader first, then the follower's for every
+    follower), zero-padded to the largest order, each matrix on the handover quantum
+    (:func:`handover_matrix`)."""
     Tc = spec.controller_period
     comps = [discretize_compensator(ctl.leader, Tc, spec.anti_windup, "leader")]
     if V > 1:
@@ -64,7 +97,7 @@ def compensators(spec: MissionSpec, ctl: MissionControllers, V: int) -> L.Compen
     for j in range(V):
         c = comps[min(j, 1)]
         n = c.Ad.shape[0]
-        AK[j, :n, :n], BK[j, :n], MK[j, :n], CK[j, :, :n], DK[j] = c.Ad, c.Bd, c.Md, c.Cd, c.Dd
+        AK[j, :n, :n], BK[j, :n], MK[j, :n], CK[j, :, :n], DK[j] = (handover_matrix(X) for X in (c.Ad, c.Bd, c.Md, c.Cd, c.Dd))
     return L.Compensators(A=AK, B=BK, M=MK, C=CK, D=DK)
 
 
