@@ -257,8 +257,10 @@ def _signals_summary(design: Any) -> str:
         def named(names: Any, u: Any) -> str:
             u = u or [None] * len(names)
             return ", ".join(f"{n} [{x}]" if x else str(n) for n, x in zip(names, u))
-        lines.append(f"{pd.name}: inputs {named(pd.plant.input_labels, units[1])}; "
-                     f"outputs {named(pd.plant.output_labels, units[2])}")
+        # the names the design record holds (SystemData), python-control's defaults only without them
+        ins = pd.system.input_labels or pd.plant.input_labels
+        outs = pd.system.output_labels or pd.plant.output_labels
+        lines.append(f"{pd.name}: inputs {named(ins, units[1])}; outputs {named(outs, units[2])}")
     return "\n".join(lines)
 
 
@@ -305,7 +307,7 @@ def _design_figure(pd: Any, kind: str) -> dict[str, bytes]:
     ``pd``, PNG and SVG (:func:`lqgltr._io.figure_bytes`)."""
     if kind == "recovery":
         res, i = pd.ltr, pd.choice.index
-        fig = plots.sigma_plot(res.target_loop, res.loops[i], res.omega, rho=float(res.rho[i]),
+        fig = plots.sigma_plot(res.target_system(), res.loop_system(i), res.omega, rho=float(res.rho[i]),
                                title=f"{pd.name}: target loop vs LQG/LTR at ρ = {pd.choice.rho:.3g}")
     else:
         fig = plots.rho_family_plot(pd.ltr, title=f"{pd.name}: recovery over the ρ sweep")

@@ -8,9 +8,8 @@ design builds its python-control systems (``PlantDesign.plant``, ``.controller``
 user reads them. Each case runs in a fresh interpreter (:func:`test_layers._loaded`).
 
 What still loads python-control, and why: the ``library:`` plants of the other shipped studies
-are python-control systems (``lqgltr.library``), and ``lqgltr design`` / ``lqgltr report`` run
-the robust analysis, whose uncertain systems are python-control interconnections
-(``lqgltr.uncertain``).
+are python-control systems (``lqgltr.library``), and ``lqgltr report`` reads the compensators
+of the missions and some figures as python-control systems.
 """
 
 from __future__ import annotations
@@ -72,6 +71,17 @@ def test_simulate_loads_no_python_control_scipy_signal_optimize_or_matplotlib(tm
     assert _loaded(body, SIMULATE_FREE, cwd=tmp_path) == []
     assert json.loads((tmp_path / "sim" / "results.json").read_text())["study"] == "remus_platoon"
     assert (tmp_path / "sim" / "trajectories.npz").is_file()
+
+
+def test_the_design_command_loads_no_python_control_or_scipy_signal(tmp_path, monkeypatch):
+    """``lqgltr design`` of the paper's study with its figures drawn in the process
+    (``LQGLTR_FIGURE_WORKERS=1``): the margins tables, the robust stability margin over the
+    uncertainty box and the recovery plots read matrices (``LTRResult.loop_system``,
+    ``target_system``); matplotlib is what the plots need, python-control is not."""
+    monkeypatch.setenv("LQGLTR_FIGURE_WORKERS", "1")
+    body = _cli(["design", PAPER, "--out", str(tmp_path / "d")])
+    assert _loaded(body, ("control", "scipy.signal"), cwd=tmp_path) == []
+    assert (tmp_path / "d" / "rho_family_leader.svg").is_file()
 
 
 @pytest.mark.parametrize("margins", [False, True])

@@ -25,6 +25,7 @@ Systems may be state-space models or frequency-response data (measured loops,
 
 from __future__ import annotations
 
+import inspect
 import math
 from collections.abc import Sequence
 from typing import Any
@@ -121,7 +122,16 @@ def _finish_sv_axes(ax: Axes, omega: np.ndarray) -> None:
 
 
 def _is_ltr_result(x: Any) -> bool:
-    return all(hasattr(x, a) for a in ("target_loop", "loops", "rho"))
+    # getattr_static: reading LTRResult.target_loop would build its python-control system
+    return all(_has_static(x, a) for a in ("target_loop", "loops", "rho"))
+
+
+def _has_static(x: Any, name: str) -> bool:
+    try:
+        inspect.getattr_static(x, name)
+    except AttributeError:
+        return False
+    return True
 
 
 def sigma_plot(target: Any, recovered: Any, omega: Any = None, *, rho: float | None = None, lqg: Any = None,
@@ -219,7 +229,10 @@ def rho_family_plot(result: Any, omega: Any = None, *, index: Sequence[int] | No
         raise InputError("result", f"must be an LTRResult of lqgltr.ltr, got {type(result).__name__}")
     if which not in ("both", "max", "min"):
         raise InputError("which", f"must be 'both', 'max' or 'min', got {which!r}")
-    loops, rhos = list(result.loops), [float(r) for r in np.atleast_1d(result.rho)]
+    # the members as matrices (LTRResult.loop_system): no python-control system is built to draw them
+    as_data = hasattr(result, "loop_system") and hasattr(result, "target_system")
+    loops = [result.loop_system(i) for i in range(len(result.loops))] if as_data else list(result.loops)
+    rhos = [float(r) for r in np.atleast_1d(result.rho)]
     if not loops:
         raise InputError("result", "has no loops")
     idx = list(range(len(loops))) if index is None else [int(i) for i in index]
@@ -228,7 +241,8 @@ def rho_family_plot(result: Any, omega: Any = None, *, index: Sequence[int] | No
     fig, (ax,) = _axes(ax, 1, figsize)
     if omega is None and getattr(result, "omega", None) is not None:
         omega = result.omega
-    w = _grid([("result.target_loop", result.target_loop), ("result.loops", loops[-1])], omega)
+    target = result.target_system() if as_data else result.target_loop
+    w = _grid([("result.target_loop", target), ("result.loops", loops[-1])], omega)
     cmap = mpl.colormaps["viridis"]
     n = max(len(idx) - 1, 1)
     cols = {"both": (0, -1), "max": (0,), "min": (-1,)}[which]
@@ -237,7 +251,7 @@ def rho_family_plot(result: Any, omega: Any = None, *, index: Sequence[int] | No
         for j, col in enumerate(cols if sv.shape[1] > 1 else (0,)):
             ax.plot(w, _db(sv[:, col]), "-", color=cmap(0.9 * (1 - k / n)), linewidth=0.9,
                     label=_rho_label(rhos[i]) if j == 0 else None)
-    t = _sv(result.target_loop, w)
+    t = _sv(target, w)
     for j, col in enumerate(cols if t.shape[1] > 1 else (0,)):
         ax.plot(w, _db(t[:, col]), linestyle=_TARGET_DASH, color="black", zorder=3,
                 label="target (TFL)" if j == 0 else None)

@@ -55,7 +55,7 @@ import numpy as np
 
 from lqgltr._lazy import lazy_module
 from lqgltr._validate import as_matrix, as_vector, check_pd, check_psd, frequencies
-from lqgltr.design._common import band_max, fmt_complex, loop_ss
+from lqgltr.design._common import band_max, fmt_complex, loop_data, loop_ss
 from lqgltr.design._family import family_curves, riccati_family
 from lqgltr.design.lqg import compensator_matrices
 from lqgltr.design.recovery import RhoChoice, choose_rho, recovery_error_curve
@@ -190,6 +190,20 @@ class LTRResult:
             np.asarray(X, dtype=float) for X in (self.target_loop.A, self.target_loop.B, self.target_loop.C,
                                                  self.target_loop.D))
 
+    def loop_system(self, i: int) -> SystemData:
+        """``loops[i]`` as :class:`lqgltr.lti.SystemData` (the same matrices, period and signal
+        names) without building the python-control system: what the frequency-response
+        functions and plots read."""
+        if isinstance(self.loops, _Systems) and self.loops.data_specs is not None:
+            return self.loops.data(i)
+        return system_data(f"loops[{i}]", self.loops[i])
+
+    def target_system(self) -> SystemData:
+        """:attr:`target_loop` as :class:`lqgltr.lti.SystemData`, without building the system."""
+        if isinstance(self.systems, _Systems) and self.systems.data_specs is not None:
+            return self.systems.data(0)
+        return system_data("target_loop", self.target_loop)
+
     def controller_matrices(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``(Ak, Bk, Ck, Dk)`` of ``controllers[i]`` without building the system object."""
         return self.controllers.matrices(i) if isinstance(self.controllers, _Systems) else tuple(
@@ -206,9 +220,12 @@ class _Systems(Sequence):
     absent system.
     """
 
-    def __init__(self, specs: Sequence[tuple[Callable[..., Any], tuple[Any, ...], dict[str, Any]] | None]) -> None:
+    def __init__(self, specs: Sequence[tuple[Callable[..., Any], tuple[Any, ...], dict[str, Any]] | None],
+                 data_specs: Sequence[tuple[Callable[..., SystemData], tuple[Any, ...]] | None] | None = None) -> None:
         self._specs = tuple(specs)
         self._built: list[Any] = [None] * len(self._specs)
+        self.data_specs = None if data_specs is None else tuple(data_specs)
+        self._data: list[SystemData | None] = [None] * len(self._specs)
 
     def __len__(self) -> int:
         return len(self._specs)
@@ -221,6 +238,15 @@ class _Systems(Sequence):
             build, args, kwargs = self._specs[j]
             self._built[j] = build(*args, **kwargs)
         return self._built[j]
+
+    def data(self, i: int) -> SystemData:
+        """System ``i`` as :class:`SystemData` from ``data_specs[i]`` (``(build, args)``), built
+        when first read, without python-control."""
+        j = range(len(self._specs))[i]
+        if self._data[j] is None:
+            build, args = self.data_specs[j]
+            self._data[j] = build(*args)
+        return self._data[j]
 
     def matrices(self, i: int) -> tuple[np.ndarray, ...]:
         """The first four arguments of ``specs[i]`` (the state-space matrices of a compensator, a
@@ -550,17 +576,21 @@ def assemble(prob: LTRProblem, extra: np.ndarray | None, sw: Sweep, zeros: Zeros
         klabels["inputs"] = list(d.output_labels)
     if d.input_labels:
         klabels["outputs"] = list(d.input_labels)
-    comps, loops = [], []
+    comps, loops, loop_data_specs = [], [], []
     for L, K, M in sw.gains:
         mats = compensator_matrices(d.A, d.B, d.C, d.D, K, L, current=M is not None, M=M)
         comps.append((_ss, (*mats, *extra_dt), klabels))
         loops.append((loop_ss, (d, mats, prob.side), {}))
+        loop_data_specs.append((loop_data, (d, mats, prob.side)))
     if prob.side == "input":
-        names = {"inputs": list(d.input_labels), "outputs": list(d.input_labels)} if d.input_labels else {}
-        target = (_ss, (d.A, d.B, prob.F, np.zeros((m, m)), *extra_dt), names)
+        labels = tuple(d.input_labels) if d.input_labels else None
+        target_mats = (d.A, d.B, prob.F, np.zeros((m, m)))
     else:
-        names = {"inputs": list(d.output_labels), "outputs": list(d.output_labels)} if d.output_labels else {}
-        target = (_ss, (d.A, prob.F, d.C, np.zeros((p, p)), *extra_dt), names)
+        labels = tuple(d.output_labels) if d.output_labels else None
+        target_mats = (d.A, prob.F, d.C, np.zeros((p, p)))
+    names = {"inputs": list(labels), "outputs": list(labels)} if labels else {}
+    target = (_ss, (*target_mats, *extra_dt), names)
+    target_data = (SystemData, (*target_mats, d.dt, labels, labels))
     if extra is None:
         squared = None
     elif prob.side == "input":
@@ -570,7 +600,7 @@ def assemble(prob: LTRProblem, extra: np.ndarray | None, sw: Sweep, zeros: Zeros
     return LTRResult(
         rho=sw.rho,
         controllers=_Systems(comps),
-        loops=_Systems(loops),
+        loops=_Systems(loops, loop_data_specs),
         recovery_error=band_max(sw.curves),
         error_curves=sw.curves,
         dummy_columns=extra,
@@ -579,7 +609,7 @@ def assemble(prob: LTRProblem, extra: np.ndarray | None, sw: Sweep, zeros: Zeros
         state_gains=tuple(g[1] for g in sw.gains),
         omega=prob.omega,
         side=prob.side,
-        systems=_Systems([target, squared, (d.ss, (), {})]),
+        systems=_Systems([target, squared, (d.ss, (), {})], [target_data, None, None]),
         dt=d.dt,
         estimator=prob.estimator,
         innovation_gains=tuple(g[2] for g in sw.gains) if prob.current else (),
