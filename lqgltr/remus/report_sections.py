@@ -18,6 +18,7 @@ through them. The report core imports none of this: it lists this module in
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 from lqgltr.fidelity.config import study_digest
@@ -26,9 +27,20 @@ from lqgltr.remus.design_variants import design_variants
 from lqgltr.remus.variants_view import variants_section
 from lqgltr.report.fidelity_view import fidelity_section
 from lqgltr.report.mission_view import mission_section
-from lqgltr.report.sections import FunctionSection, SectionContent, SectionInputs, register_section
+from lqgltr.report.sections import (
+    FunctionSection,
+    SectionContent,
+    SectionInputs,
+    register_background,
+    register_section,
+)
 
-__all__ = ["PAPER_FIGURES_BEFORE_DESIGN", "mission_context"]
+__all__ = ["DESIGN_VARIANTS", "PAPER_FIGURES_BEFORE_DESIGN", "design_variant_parts", "mission_context"]
+
+#: Key of :func:`lqgltr.remus.design_variants.design_variants` among the background numerics
+#: (:func:`lqgltr.report.sections.register_background`; ``lqgltr report`` computes it beside the
+#: missions).
+DESIGN_VARIANTS = "design_variants"
 
 #: Figures of the paper before the design's Fig. 3 (the vehicle, the block diagram), not redrawn:
 #: their numbers are kept free so that the report's figures carry the paper's numbers.
@@ -52,9 +64,25 @@ def mission_context(inputs: SectionInputs) -> dict[str, Any]:
         seed=inputs.cfg.seed))
 
 
+def _sampled_input_plants(design: Any) -> bool:
+    return any(p.dt is not None and p.data.side == "input" for p in design.plants)
+
+
+def design_variant_parts(cfg: Any, design: Any) -> list[Any]:
+    """The background part of :data:`DESIGN_VARIANTS`: the study's design variants, for a mission
+    study with a plant designed at a rate on the input side (the design-variants section's case),
+    else none."""
+    if getattr(cfg, "mission", None) is None or not _sampled_input_plants(design):
+        return []
+    return [functools.partial(design_variants, cfg, design)]
+
+
 def _design_variants(inputs: SectionInputs) -> Any:
-    """:func:`lqgltr.remus.design_variants.design_variants` of the study, computed once per report."""
-    return inputs.shared("design_variants", lambda: design_variants(inputs.cfg, inputs.design))
+    """:func:`lqgltr.remus.design_variants.design_variants` of the study, computed once per report
+    (in the background when the build started it, :func:`design_variant_parts`)."""
+    got = inputs.background(DESIGN_VARIANTS)
+    return got[0] if got else inputs.shared("design_variants (here)",
+                                                    lambda: design_variants(inputs.cfg, inputs.design))
 
 
 def _fidelity_context(inputs: SectionInputs) -> dict[str, Any]:
@@ -64,7 +92,7 @@ def _fidelity_context(inputs: SectionInputs) -> dict[str, Any]:
 
 
 def _has_variants(inputs: SectionInputs) -> bool:
-    return _has_mission(inputs) and any(p.dt is not None and p.data.side == "input" for p in inputs.design.plants)
+    return _has_mission(inputs) and _sampled_input_plants(inputs.design)
 
 
 def _variants(inputs: SectionInputs) -> SectionContent:
@@ -120,3 +148,4 @@ for _s in (
                     "section_design_variants.html.j2", _variants, _has_variants),
 ):
     register_section(_s)
+register_background(DESIGN_VARIANTS, design_variant_parts)

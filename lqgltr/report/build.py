@@ -17,6 +17,8 @@ report exactly as it was.
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import multiprocessing
 import os
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -31,15 +33,13 @@ from lqgltr._io import atomic_output_dir, atomic_write_text, dumps_json
 from lqgltr.mission.config import MissionSpec
 from lqgltr.report import context as C
 from lqgltr.report.config import ReportSpec
-from lqgltr.report.core_sections import MARGIN_SWEEPS
 from lqgltr.report.figure_step import FigureStep, draw_figures, figure_workers
 from lqgltr.report.inputs import load_campaign, load_fidelity
-from lqgltr.report.margins_compact import plant_margin_sweep
 from lqgltr.report.pdf import figure_url, write_pdf
 from lqgltr.report.pdf import preload as preload_pdf
 from lqgltr.report.provenance import environment, provenance, report_command
 from lqgltr.report.render import render_html, resolve_template_dir, stylesheet
-from lqgltr.report.sections import SectionInputs, build_sections
+from lqgltr.report.sections import SectionInputs, background_parts, build_sections
 
 __all__ = ["ReportArtifacts", "build_report", "make_context"]
 
@@ -189,8 +189,19 @@ def _build_report(cfg: Any, out_dir: Any, *args: Any, design: Any, simulation: A
 
     if design is None:
         design = study.design_study(cfg)
-    # the margin-vs-ρ data in a forked process, while the missions run here
-    margin_sweeps = _margin_sweeps(design) if all(pd.margins is not None for pd in design.plants) else None
+    # the sections' long numerics (robustness, margin-vs-ρ data, design variants) in forked
+    # processes, while the missions and the other sections are computed here
+    with _background(cfg, design) as background:
+        return _publish(cfg, out_dir, design=design, simulation=simulation,
+                        counterpart_simulation=counterpart_simulation, campaign=campaign, tdir=tdir, tfield=tfield,
+                        rspec=rspec, config_path=config_path, existing=existing, fidelity=fidelity,
+                        background=background)
+
+
+def _publish(cfg: Any, out_dir: Any, *, design: Any, simulation: Any, counterpart_simulation: Any, campaign: Any,
+             tdir: Any, tfield: str, rspec: Any, config_path: Any, existing: Any, fidelity: Any,
+             background: Mapping[str, Callable[[], list[Any]]]) -> ReportArtifacts:
+    """:func:`_build_report` after the design: the missions, the context, the figures, PDF and HTML."""
     if _has_mission(cfg, design):
         if simulation is None and counterpart_simulation is None:
             both = _simulate(cfg, design)
@@ -201,13 +212,13 @@ def _build_report(cfg: Any, out_dir: Any, *args: Any, design: Any, simulation: A
             counterpart_simulation = _simulate_counterpart(cfg, design)
     camp = load_campaign(campaign, cfg, Path(existing) if existing is not None else Path(out_dir))
     fid = load_fidelity(fidelity, Path(existing) if existing is not None else Path(out_dir))
-    if rspec.pdf and margin_sweeps is not None:
-        preload_pdf()  # while the margin-vs-ρ data is still being computed beside this process
+    if rspec.pdf and background:
+        preload_pdf()  # while the background numerics are still being computed beside this process
 
     context, results, specs = _context(cfg, design, simulation, camp, rspec=rspec, template_dir=tdir,
                                        out=existing if existing is not None else out_dir,
                                        config_path=config_path, counterpart=counterpart_simulation, fidelity=fid,
-                                       margin_sweeps=margin_sweeps)
+                                       background=background)
     final = Path(out_dir)
     # the figures are drawn in worker processes (FigureStep; one core fewer than the machine has,
     # at least one) while this process lays the PDF out (write_pdf's ``pending``: the layout needs
@@ -262,43 +273,73 @@ def _linked(context: Mapping[str, Any], specs: Sequence[C.ReportFigure]) -> dict
     return ctx
 
 
-def _sweep_child(design: Any, conn: Any, parent: int) -> None:
-    """In the forked process of :func:`_margin_sweeps`: compute, send, exit (or die with the parent)."""
+def _part_child(part: Callable[[], Any], conn: Any, parent: int) -> None:
+    """In a forked process of :func:`_start_background`: compute, send, exit (or die with the parent)."""
     die_with_parent(parent)
     try:
         with pinned_blas():
-            conn.send(("ok", [plant_margin_sweep(pd) for pd in design.plants]))
-    except Exception as exc:  # noqa: BLE001 (any failure: reported to the parent, which computes the data itself)
+            conn.send(("ok", part()))
+    except Exception as exc:  # noqa: BLE001 (any failure: reported to the parent, which computes the part itself)
         conn.send(("error", f"{type(exc).__name__}: {exc}"))
     finally:
         conn.close()
 
 
-def _margin_sweeps(design: Any) -> Callable[[], list[Any]]:
-    """Start the margin-vs-ρ data of every plant (:func:`plant_margin_sweep`, a few hundred ms of μ
-    searches per plant) in a forked process, so that it runs while this process simulates the
-    missions and builds the context; returns a function that waits for it (one per plant, in
-    order). In this process instead when only one figure worker is allowed
-    (:data:`FIGURE_WORKERS_ENV` = 1), without fork, or when the child fails."""
-    if figure_workers(2) < 2 or "fork" not in multiprocessing.get_all_start_methods():
-        return lambda: [plant_margin_sweep(pd) for pd in design.plants]
-    ctx = multiprocessing.get_context("fork")
-    recv, send = ctx.Pipe(duplex=False)
-    child = ctx.Process(target=_sweep_child, args=(design, send, os.getpid()), daemon=True)  # fork: nothing pickled
-    child.start()
-    send.close()
+class _Forked:
+    """One background part computing in a forked process; :meth:`result` waits for it (or computes
+    it here when the process failed), :meth:`close` ends a process whose result was not asked for."""
 
-    def wait() -> list[Any]:
+    def __init__(self, mp: Any, part: Callable[[], Any]) -> None:
+        self.part = part
+        self.recv, send = mp.Pipe(duplex=False)
+        self.child = mp.Process(target=_part_child, args=(part, send, os.getpid()), daemon=True)  # fork: nothing pickled
+        self.child.start()
+        send.close()
+        self.done = False
+
+    def result(self) -> Any:
         try:
-            status, value = recv.recv()
+            status, value = self.recv.recv()
         except EOFError:
             status, value = "error", "the process ended without a result"
         finally:
-            recv.close()
-            child.join()
-        return value if status == "ok" else [plant_margin_sweep(pd) for pd in design.plants]
+            self.done = True
+            self.recv.close()
+            self.child.join()
+        return value if status == "ok" else self.part()
 
-    return wait
+    def close(self) -> None:
+        if not self.done:
+            self.done = True
+            self.child.terminate()  # its result was not asked for (a failed build)
+            self.recv.close()
+            self.child.join()
+
+
+@contextlib.contextmanager
+def _background(cfg: Any, design: Any) -> Iterator[dict[str, Callable[[], list[Any]]]]:
+    """Start the sections' background numerics (:func:`lqgltr.report.sections.background_parts`:
+    the robustness analysis of every plant with a box, the margin-vs-ρ data of every plant, the
+    design variants), each part in a forked process of its own, so that they run while this
+    process simulates the missions and builds the other sections; yields key -> a function that
+    waits for that key's results (:attr:`SectionInputs._background`). Nothing is started (the
+    sections compute their numerics here) when only one figure worker is allowed
+    (:data:`lqgltr.report.figure_step.FIGURE_WORKERS_ENV` = 1) or without fork; a part whose
+    process fails is computed here. Processes still running on exit are ended."""
+    parts = background_parts(None, cfg, design)
+    if not parts or figure_workers(2) < 2 or "fork" not in multiprocessing.get_all_start_methods():
+        yield {}
+        return
+    mp = multiprocessing.get_context("fork")
+    forked: dict[str, list[_Forked]] = {}
+    try:
+        for key, ps in parts.items():
+            forked[key] = [_Forked(mp, p) for p in ps]
+        yield {key: functools.partial(lambda fs: [f.result() for f in fs], fs) for key, fs in forked.items()}
+    finally:
+        for fs in forked.values():
+            for f in fs:
+                f.close()
 
 
 def _has_mission(cfg: Any, design: Any) -> bool:
@@ -340,13 +381,13 @@ def _context(
     config_path: str | os.PathLike[str] | None,
     counterpart: Any,
     fidelity: Mapping[str, Any] | None,
-    margin_sweeps: Callable[[], list[Any]] | None = None,
+    background: Mapping[str, Callable[[], list[Any]]] | None = None,
     out: Any = None,
 ) -> tuple[dict[str, Any], dict[str, Any], list[C.ReportFigure]]:
     """:func:`make_context` without the figure step: the context (no ``figures`` yet), the
-    ``results.json`` content and the figure specs, in document order (``margin_sweeps``: see
-    :func:`lqgltr.report.core_sections.compact_margins`; ``out``: the report directory as given,
-    for the provenance's command)."""
+    ``results.json`` content and the figure specs, in document order (``background``: the
+    sections' numerics started beside this process, see :func:`_background`; ``out``: the report
+    directory as given, for the provenance's command)."""
     out = out if out is not None else f"reports/{cfg.name}"
     prov = provenance(cfg, seed=cfg.seed, command=report_command(cfg, config_path, out, template_dir=template_dir),
                       config_path=config_path,
@@ -355,9 +396,8 @@ def _context(
                       fidelity_command=None if fidelity is None else
                       report_command(cfg, config_path, out, subcommand="calibrate"))
     inputs = SectionInputs(cfg=cfg, design=design, record={}, rspec=rspec, provenance=prov, simulation=simulation,
-                           counterpart=counterpart, campaign=campaign, fidelity=fidelity)
-    if margin_sweeps is not None:
-        inputs.shared(MARGIN_SWEEPS, lambda: margin_sweeps)
+                           counterpart=counterpart, campaign=campaign, fidelity=fidelity,
+                           _background=dict(background or {}))
     built = build_sections(inputs)
     ctx = C.assemble(cfg=cfg, built=built, provenance=prov, css=stylesheet(template_dir),
                      mission=simulation is not None)

@@ -10,6 +10,7 @@ margin-vs-ρ figure of :mod:`lqgltr.report.margins_compact`), shared through
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from typing import Any
 
@@ -22,13 +23,30 @@ from lqgltr.report.margins_compact import (
     plant_margin_sweep,
 )
 from lqgltr.report.provenance import provenance_rows
-from lqgltr.report.sections import FunctionSection, SectionContent, SectionInputs, register_section
+from lqgltr.report.sections import (
+    FunctionSection,
+    SectionContent,
+    SectionInputs,
+    register_background,
+    register_section,
+)
 
-__all__ = ["MARGIN_SWEEPS", "compact_margins", "design_context"]
+__all__ = ["MARGIN_SWEEPS", "compact_margins", "design_context", "margin_sweep_parts"]
 
-#: Key of :meth:`SectionInputs.shared` under which the report build may put a function returning
-#: the margin-vs-ρ data of every plant (computed beside the missions, see ``build._margin_sweeps``).
+#: Key of the margin-vs-ρ data of every plant among the background numerics
+#: (:func:`lqgltr.report.sections.register_background`: one part per plant, computed beside the
+#: missions by ``lqgltr report``).
 MARGIN_SWEEPS = "margin_sweeps"
+
+
+def _has_margins(design: Any) -> bool:
+    return all(pd.margins is not None for pd in design.plants)
+
+
+def margin_sweep_parts(cfg: Any, design: Any) -> list[Callable[[], Any]]:
+    """The background parts of :data:`MARGIN_SWEEPS`: :func:`plant_margin_sweep` of every plant,
+    in order (none when a plant was designed without margins)."""
+    return [functools.partial(plant_margin_sweep, pd) for pd in design.plants] if _has_margins(design) else []
 
 
 def compact_margins(dctx: dict[str, Any], design: Any, sweeps: Callable[[], list[Any]] | None = None) -> None:
@@ -66,7 +84,8 @@ def design_context(inputs: SectionInputs) -> dict[str, Any]:
     def make() -> dict[str, Any]:
         dctx = design_section(inputs.design, rho_family=inputs.rspec.rho_family,
                               figure_prefix=str(inputs.first_figure))
-        compact_margins(dctx, inputs.design, inputs.shared(MARGIN_SWEEPS, lambda: None))
+        sweeps = (lambda: inputs.background(MARGIN_SWEEPS)) if _has_margins(inputs.design) else None
+        compact_margins(dctx, inputs.design, sweeps)
         return dctx
     return inputs.shared("design", make)
 
@@ -122,3 +141,4 @@ for _s in (
     FunctionSection("provenance", "Provenance", 1000, "section_provenance.html.j2", _provenance),
 ):
     register_section(_s)
+register_background(MARGIN_SWEEPS, margin_sweep_parts)

@@ -9,6 +9,11 @@ frequency and the exact closed loop along the line from the nominal to its desta
 vehicle's named coefficients, one Table 1 mission (the platoon, with current) is flown on the
 nonlinear plant at the nominal coefficients and at the worst case of the LQG/LTR loop
 (:func:`worst_case_mission`). ``results.json`` gets the key ``robustness`` (``docs/record.md``).
+
+The numerics (one :func:`lqgltr.robust_study.plant_robustness` per plant with a box, the first
+plant's with its worst-case mission) are registered as background parts
+(:func:`lqgltr.report.sections.register_background`, key :data:`BACKGROUND`): ``lqgltr report``
+computes each plant's in a process of its own beside the rest of the report.
 """
 
 from __future__ import annotations
@@ -17,15 +22,27 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import functools
+
 import numpy as np
 from matplotlib.figure import Figure
 
 from lqgltr import mission
 from lqgltr.report.figures import new_figure
-from lqgltr.report.sections import FunctionSection, ReportFigure, SectionContent, SectionInputs, register_section
-from lqgltr.robust_study import PlantRobustness, study_robustness
+from lqgltr.report.sections import (
+    FunctionSection,
+    ReportFigure,
+    SectionContent,
+    SectionInputs,
+    register_background,
+    register_section,
+)
+from lqgltr.robust_study import PlantRobustness, plant_robustness
 
-__all__ = ["MISSION", "fig_robustness", "robustness_tables", "worst_case_mission"]
+__all__ = ["BACKGROUND", "MISSION", "fig_robustness", "robustness_parts", "robustness_tables", "worst_case_mission"]
+
+#: Key of the section's background numerics (:meth:`SectionInputs.background`).
+BACKGROUND = "robustness"
 
 #: The Table 1 mission flown at the worst case: (scenario, current).
 MISSION = ("multi", True)
@@ -117,7 +134,12 @@ def worst_case_mission(inputs: SectionInputs, r: PlantRobustness) -> dict[str, A
     loop's worst case (its destabilizing point when that lies in the box, else the worst-case
     disk-margin point), via the mission's ``coefficient_factors``; None when the study has no
     mission or the box is not on named coefficients of the mission's coefficient set."""
-    if inputs.cfg.mission is None or any(u.entry is not None for u in r.box):
+    return _worst_case(inputs.cfg, inputs.design, r)
+
+
+def _worst_case(cfg: Any, design: Any, r: PlantRobustness) -> dict[str, Any] | None:
+    """:func:`worst_case_mission` of the study ``cfg`` and its design."""
+    if cfg.mission is None or any(u.entry is not None for u in r.box):
         return None
     lp = r.loop("ltr")
     worst = dict(lp.destabilizing) if lp.destabilizing and lp.upper <= 1.0 else dict(lp.disk_worst_values)
@@ -125,12 +147,12 @@ def worst_case_mission(inputs: SectionInputs, r: PlantRobustness) -> dict[str, A
         return None
     nominal = {u.name: u.nominal for u in r.box}
     factors = {k: v / nominal[k] for k, v in worst.items() if nominal[k] != 0.0}
-    spec = inputs.cfg.mission_spec().model_copy(update={"plant": "nonlinear", "coefficients": "paper_consistent"})
-    ctl = mission.controllers_from_design(inputs.design, leader=spec.leader_plant, follower=spec.follower_plant)
+    spec = cfg.mission_spec().model_copy(update={"plant": "nonlinear", "coefficients": "paper_consistent"})
+    ctl = mission.controllers_from_design(design, leader=spec.leader_plant, follower=spec.follower_plant)
     scenario, current = MISSION
     rows = []
     for label, upd in (("nominal coefficients", {}), ("worst case", {"coefficient_factors": factors})):
-        m = mission.run_mission(spec.model_copy(update=upd), ctl, scenario, current, inputs.cfg.seed).metrics
+        m = mission.run_mission(spec.model_copy(update=upd), ctl, scenario, current, cfg.seed).metrics
         rows.append({"label": label, "t_total_min": float(m["t_total_min"]),
                      "sigma_tr": [float(x) for x in m["sigma_tr"]], "convergence_mean_s": float(m["convergence_mean_s"]),
                      "overshoot_pct": float(m["overshoot_pct"][0])})
@@ -152,13 +174,27 @@ def _mission_table(run: Mapping[str, Any], number: int) -> dict[str, Any]:
                     f"({fac}), applied to every vehicle; the study's seed."}
 
 
+def _plant_part(cfg: Any, design: Any, pd: Any, first: bool) -> tuple[PlantRobustness, dict[str, Any] | None]:
+    """One plant's robustness (:func:`lqgltr.robust_study.plant_robustness`) and, for the first
+    plant with a box, its :func:`worst_case_mission` (else None)."""
+    r = plant_robustness(pd)
+    return r, (_worst_case(cfg, design, r) if first else None)
+
+
+def robustness_parts(cfg: Any, design: Any) -> list[Any]:
+    """The section's background parts (:func:`lqgltr.report.sections.register_background`): one
+    per plant of ``design`` with an ``uncertainty:`` box, in order (as
+    :func:`lqgltr.robust_study.study_robustness`); each returns ``(PlantRobustness, mission)``."""
+    plants = [pd for pd in design.plants if pd.data.uncertainty]
+    return [functools.partial(_plant_part, cfg, design, pd, i == 0) for i, pd in enumerate(plants)]
+
+
 def _build(inputs: SectionInputs) -> SectionContent:
-    rob = inputs.shared("robustness", lambda: study_robustness(inputs.design))
+    parts = inputs.background(BACKGROUND)
+    rob = tuple(r for r, _ in parts)
     tables = robustness_tables(rob, inputs.first_table)
     results: dict[str, Any] = {"robustness": [r.to_dict() for r in rob]}
-    run = None
-    if rob:
-        run = worst_case_mission(inputs, rob[0])
+    run = parts[0][1] if parts else None
     if run is not None:
         tables.append(_mission_table(run, inputs.first_table + len(tables)))
         results["robustness_mission"] = run
@@ -186,6 +222,7 @@ def _applies(inputs: SectionInputs) -> bool:
     return any(p.resolve().uncertainty for p in inputs.cfg.plants)
 
 
+register_background(BACKGROUND, robustness_parts)
 SECTION = register_section(FunctionSection(
     id="robust", title="Robustness to parameter uncertainty", order=65, template="section_robust.html.j2",
     build_fn=_build, applies_fn=_applies, templates=Path(__file__).parent / "templates"))

@@ -22,7 +22,11 @@ Adding a section (see ``docs/report.md``, "Adding a section")::
         templates=Path(__file__).parent / "templates"))
 
 and list the registering module in :data:`SECTION_MODULES` (imported on the first lookup, like a
-package entry point). The template is rendered with ``section`` bound to
+package entry point). A section whose numerics are long and depend only on the study and its
+design registers them with :func:`register_background` (a list of independent parts) and reads
+them with :meth:`SectionInputs.background`: the report build starts every part in a process of
+its own right after the design, beside the missions and the other sections
+(``lqgltr.report.build``), and a build without those processes computes them in place. The template is rendered with ``section`` bound to
 :attr:`SectionContent.context`, ``number`` to the section's number (``""`` when unnumbered) and
 the report's globals (``figures``, ``secno``, ``sides``, ``provenance``); it imports the macros
 itself (``{%- import "macros.html.j2" as m -%}``).
@@ -46,12 +50,15 @@ from lqgltr.report.context import ReportFigure
 
 __all__ = [
     "SECTION_MODULES",
+    "BackgroundParts",
     "FunctionSection",
     "ReportFigure",
     "BuiltSection",
     "Section",
     "SectionContent",
     "SectionInputs",
+    "background_parts",
+    "register_background",
     "register_section",
     "registered_sections",
     "build_sections",
@@ -108,6 +115,7 @@ class SectionInputs:
     first_figure: int = 1
     _shared: dict[str, Any] = field(default_factory=dict, repr=False)
     _built: dict[str, SectionContent] = field(default_factory=dict, repr=False)
+    _background: Mapping[str, Callable[[], list[Any]]] = field(default_factory=dict, repr=False)
 
     def shared(self, key: str, factory: Callable[[], Any]) -> Any:
         """``factory()`` computed once per report build and shared by the sections that ask for
@@ -115,6 +123,23 @@ class SectionInputs:
         if key not in self._shared:
             self._shared[key] = factory()
         return self._shared[key]
+
+    def background(self, key: str) -> list[Any]:
+        """The results of the parts registered under ``key`` (:func:`register_background`), in
+        order: waited for when the build started them beside this process (``_background``: key
+        -> a function that waits), else computed here; once per report build.
+
+        Raises
+        ------
+        InputError
+            ``key`` when no section registered it.
+        """
+        def make() -> list[Any]:
+            wait = self._background.get(key)
+            if wait is not None:
+                return wait()
+            return [part() for part in background_parts(key, self.cfg, self.design)]
+        return self.shared(key, make)
 
     def built(self, section_id: str) -> SectionContent | None:
         """The content of an earlier section of this report (lower order), or None."""
@@ -197,8 +222,68 @@ class FunctionSection:
         return content
 
 
+#: A section's long numerics: ``parts(cfg, design)`` returns independent functions of no
+#: argument (closures over the study and its design; an empty list when the section does not
+#: apply), each returning a picklable result.
+BackgroundParts = Callable[[Any, Any], list[Callable[[], Any]]]
+
 _REGISTRY: dict[str, Section] = {}
+_BACKGROUND: dict[str, BackgroundParts] = {}
 _LOADED: list[bool] = [False]
+
+
+def register_background(key: str, parts: BackgroundParts, *, replace: bool = False) -> BackgroundParts:
+    """Declare numerics that a section reads with :meth:`SectionInputs.background` and that
+    depend only on the study and its design, so that the report build may start them beside
+    everything else (each part in a process of its own, nothing pickled but the results).
+
+    Parameters
+    ----------
+    key : str
+        The name the section reads the results under (unique).
+    parts : callable
+        ``parts(cfg, design)``: see :data:`BackgroundParts`.
+    replace : bool
+        Allow replacing the function registered under ``key``.
+
+    Returns
+    -------
+    callable
+        ``parts``.
+
+    Raises
+    ------
+    InputError
+        ``key`` when it is not a non-empty string or is taken by another function; ``parts``
+        when it is not callable.
+    """
+    if not isinstance(key, str) or not key:
+        raise InputError("key", f"expected a non-empty string, got {key!r}")
+    if not callable(parts):
+        raise InputError("parts", f"expected a callable, got {type(parts).__name__}")
+    if not replace and _BACKGROUND.get(key, parts) is not parts:
+        raise InputError("key", f"background numerics {key!r} are already registered")
+    _BACKGROUND[key] = parts
+    return parts
+
+
+def background_parts(key: str | None, cfg: Any, design: Any) -> Any:
+    """The parts registered under ``key`` for ``cfg`` and ``design`` (a list), or, with ``key``
+    None, every key's (a dict key -> list, keys without parts left out), after importing
+    :data:`SECTION_MODULES`.
+
+    Raises
+    ------
+    InputError
+        ``key`` when nothing is registered under it.
+    """
+    _load()
+    if key is None:
+        every = {k: list(fn(cfg, design)) for k, fn in _BACKGROUND.items()}
+        return {k: v for k, v in every.items() if v}
+    if key not in _BACKGROUND:
+        raise InputError("key", f"no background numerics {key!r} registered (have: {', '.join(sorted(_BACKGROUND))})")
+    return list(_BACKGROUND[key](cfg, design))
 
 
 def register_section(section: Section, *, replace: bool = False) -> Section:
@@ -281,7 +366,8 @@ def build_sections(inputs: SectionInputs) -> list[BuiltSection]:
     keys: dict[str, str] = {}
     fig_ids: dict[str, str] = {}
     for s in registered_sections():
-        here = replace(inputs, first_table=table, first_figure=figure, _shared=inputs._shared, _built=inputs._built)
+        here = replace(inputs, first_table=table, first_figure=figure, _shared=inputs._shared, _built=inputs._built,
+                       _background=inputs._background)
         if not s.applies(here):
             continue
         content = s.build(here)
