@@ -293,19 +293,36 @@ def fidelity_section(data: Mapping[str, Any], design: Any, *, stale: bool = Fals
                       f"combination, on the same {data['attribution']['runs']} seeds as ours (paired effect, 95 % "
                       "Student-t interval). Explains: reproduces with the cause and the effect's interval excludes "
                       "zero. Causes come from what the paper's text leaves open (lqgltr/remus/claims.py)."}
-    irow = []
+    irow, iprint = [], []
     for c in claims:
+        nonzero = []
         for i in att[c["id"]].get("interactions", []):
             lo, hi = i["ci"]
             if lo is not None and hi is not None and (lo > 0 or hi < 0) and i["interaction"]:
+                nonzero.append(i)
                 irow.append({"cells": [c["claim"], " × ".join(causes[x]["label"] for x in i["causes"]),
                                        _ci({"mean": i["interaction"], "ci": i["ci"]}, c["unit"])]})
+        if nonzero:
+            big = max(nonzero, key=lambda i: abs(i["interaction"]))  # the first of equal ones
+            iprint.append({"cells": [c["claim"], str(len(nonzero)),
+                                     " × ".join(causes[x]["label"] for x in big["causes"]),
+                                     _ci({"mean": big["interaction"], "ci": big["ci"]}, c["unit"])]})
     tables = [ctable, atable]
-    tables.append({"id": "tab-interactions", "number": "V3b", "title": "Joint test: interactions that are not zero",
-                   "cls": "textual", "header": [_h("claim", "causes", "interaction (paired)")],
-                   "rows": irow or [{"cells": ["none", "every pairwise interaction's interval contains zero", "—"]}],
-                   "note": "Interaction = effect(A + B) − effect(A) − effect(B) per run, 95 % Student-t interval; "
-                           "only those whose interval excludes zero are listed."})
+    inote = ("Interaction = effect(A + B) − effect(A) − effect(B) per run, 95 % Student-t interval; "
+             "only those whose interval excludes zero are listed.")
+    itable = {"id": "tab-interactions", "number": "V3b", "title": "Joint test: interactions that are not zero",
+              "cls": "textual", "header": [_h("claim", "causes", "interaction (paired)")],
+              "rows": irow or [{"cells": ["none", "every pairwise interaction's interval contains zero", "—"]}],
+              "note": inote}
+    if irow:
+        # the PDF's form (``pdf``, printed when the context has ``pdf_print``): one row per claim
+        itable["pdf"] = {
+            "id": "tab-interactions", "number": "V3b", "cls": "textual",
+            "title": "Joint test: interactions that are not zero, the largest of each claim",
+            "header": [_h("claim", "not zero", "largest: causes", "its interaction (paired)")], "rows": iprint,
+            "note": f"Printed one row per claim: the {len(irow)} interactions whose interval excludes zero, one "
+                    f"row each, are in report.html and results.json (attribution). {inote}"}
+    tables.append(itable)
     if params:
         br = cal.get("bracketed", {})
         prow = [{"cells": [p["name"], fmt(p["baseline"], 4), fmt(p["fitted"], 4),

@@ -35,8 +35,8 @@ from typing import Any
 
 from lqgltr._io import atomic_write_bytes
 
-__all__ = ["FIGURE_URL", "PDF_IDENTIFIER", "SOURCE_DATE_EPOCH", "PendingImages", "figure_url", "pdf_bytes", "preload",
-           "write_pdf"]
+__all__ = ["FIGURE_URL", "PDF_IDENTIFIER", "SOURCE_DATE_EPOCH", "PendingImages", "figure_url", "pdf_bytes", "png_idat",
+           "preload", "write_pdf"]
 
 #: The PDF's fixed ``/ID`` (WeasyPrint's ``pdf_identifier``).
 PDF_IDENTIFIER = b"lqgltr-design-report"
@@ -108,6 +108,94 @@ def _cached_language_fallback() -> Iterator[None]:
         yield
     finally:
         pyphen.language_fallback = saved
+
+
+@contextlib.contextmanager
+def _layout_tables_dropped_first() -> Iterator[None]:
+    """Have fontTools drop the layout tables WeasyPrint asks it to drop before it reads them.
+
+    WeasyPrint subsets with ``drop_tables`` += GSUB, GPOS (the PDF needs neither: the text is
+    shaped already). fontTools 4.69's ``Subsetter.subset`` first converts the font's GDEF, GSUB
+    and GPOS to their compact in-memory form (``fontTools.ttLib.beyond64k``), which decompiles the
+    whole of them, and only then drops GSUB and GPOS: DejaVu's are large, and reading them was
+    about 10 % of the PDF's CPU time (six faces, cProfile). Deleting them from the unread font
+    first, with the legacy ``kern`` table that fontTools drops when the font has GPOS (its
+    ``legacy_kern`` option), leaves the same subset: the PDF's bytes do not change (compared).
+    Restored on exit.
+    """
+    from fontTools import subset
+
+    saved = subset.Subsetter.subset
+
+    def subset_(self: Any, font: Any) -> Any:
+        drop = [t for t in ("GSUB", "GPOS") if t in self.options.drop_tables and t in font]
+        if "GPOS" in drop and "kern" in font and not self.options.legacy_kern:
+            drop.append("kern")
+        for tag in drop:
+            del font[tag]
+        return saved(self, font)
+
+    subset.Subsetter.subset = subset_
+    try:
+        yield
+    finally:
+        subset.Subsetter.subset = saved
+
+
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def png_idat(data: bytes) -> bytes | None:
+    """The compressed image data (the joined IDAT chunks) of an 8-bit RGB, non-interlaced PNG, or None.
+
+    That data is a zlib stream of the PNG-filtered scanlines, which a PDF image reads as it is
+    (``/FlateDecode`` with ``/Predictor 15``, ``/Colors 3``: ISO 32000-1, 7.4.4.4); see
+    :func:`_png_passthrough`.
+    """
+    if not isinstance(data, (bytes, bytearray)) or data[:8] != _PNG_SIGNATURE or data[12:16] != b"IHDR":
+        return None
+    depth, colour, _, _, interlace = data[24], data[25], data[26], data[27], data[28]
+    if depth != 8 or colour != 2 or interlace != 0:
+        return None
+    chunks, i = [], 8
+    while i + 8 <= len(data):
+        n = int.from_bytes(data[i:i + 4], "big")
+        kind = data[i + 4:i + 8]
+        if kind == b"IDAT":
+            chunks.append(bytes(data[i + 8:i + 8 + n]))
+        elif kind == b"IEND":
+            break
+        i += 12 + n
+    return b"".join(chunks) or None
+
+
+@contextlib.contextmanager
+def _png_passthrough() -> Iterator[None]:
+    """Have WeasyPrint embed an 8-bit RGB PNG's compressed data as it is, instead of decoding it
+    and compressing the pixels again.
+
+    WeasyPrint (``RasterImage._get_png_data``) opens each PNG with Pillow, saves it again as PNG
+    (zlib level 6) and embeds that file's IDAT data: for the report's 22 figures at 200 dpi about
+    7 % of the PDF's CPU time, in the process whose layout is the report's critical path. The
+    figures are already PNG (:func:`lqgltr.report.figures.figure_to_png`), so their own IDAT data
+    (:func:`png_idat`) is embedded; any other image goes WeasyPrint's way. The PDF then carries the
+    figures' pixels compressed as the figure step compressed them (deterministic: the same pixels
+    give the same bytes). Restored on exit.
+    """
+    from weasyprint import images
+
+    saved = images.RasterImage.__dict__["_get_png_data"]
+
+    def get_png_data(pillow_image: Any) -> bytes:
+        fp = getattr(pillow_image, "fp", None)
+        idat = png_idat(fp.getvalue()) if isinstance(fp, io.BytesIO) and pillow_image.mode == "RGB" else None
+        return idat if idat is not None else saved.__func__(pillow_image)
+
+    images.RasterImage._get_png_data = staticmethod(get_png_data)
+    try:
+        yield
+    finally:
+        images.RasterImage._get_png_data = saved
 
 
 def preload() -> None:
@@ -235,7 +323,8 @@ def pdf_bytes(html: str, *, base_url: str | Path, images: Mapping[str, bytes] | 
         return weasyprint.HTML(string=html, base_url=str(base_url), media_type="print",
                                url_fetcher=_fetcher(served)).render(cache=cache)
 
-    with _fonttools_subsetting() as subset, _cached_language_fallback():
+    with (_fonttools_subsetting() as subset, _cached_language_fallback(), _layout_tables_dropped_first(),
+          _png_passthrough()):
         if pending is None:
             doc = render(images or {})
         else:
