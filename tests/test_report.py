@@ -511,31 +511,46 @@ def test_figure_size_draws_nothing_and_png_is_opaque_rgb(monkeypatch):
     assert F.figure_to_png(fig, dpi=100) == data
 
 
-def test_margin_sweeps_in_a_forked_process_equal_the_in_process_ones(small, monkeypatch):
-    """The margin-vs-ρ data computed in a forked process (while the missions run) is the data
-    computed here, bit for bit; a failing child falls back to computing it here."""
+def test_background_parts_in_forked_processes_equal_the_in_process_ones(small, monkeypatch):
+    """The sections' background numerics (here the margin-vs-ρ data of each plant) computed in
+    forked processes, while the missions run, are the data computed here, bit for bit; a failing
+    child falls back to computing its part here; a process whose result is not asked for is
+    ended; with one figure worker nothing is forked."""
+    import multiprocessing
     import os
     import pickle
 
     from lqgltr.report import build as B
+    from lqgltr.report import core_sections as CS
     from lqgltr.report.figure_step import FIGURE_WORKERS_ENV
+    from lqgltr.report.sections import background_parts
 
-    _, design = small
-    here = pickle.dumps([B.plant_margin_sweep(pd) for pd in design.plants])
+    cfg, design = small
+    parts = background_parts(None, cfg, design)
+    assert list(parts) == [CS.MARGIN_SWEEPS] and len(parts[CS.MARGIN_SWEEPS]) == len(design.plants)
+    here = pickle.dumps([p() for p in parts[CS.MARGIN_SWEEPS]])
+    assert here == pickle.dumps([CS.plant_margin_sweep(pd) for pd in design.plants])
     monkeypatch.delenv(FIGURE_WORKERS_ENV, raising=False)
-    assert pickle.dumps(B._margin_sweeps(design)()) == here
-    parent, real = os.getpid(), B.plant_margin_sweep
+    with B._background(cfg, design) as bg:
+        assert list(bg) == [CS.MARGIN_SWEEPS]
+        assert pickle.dumps(bg[CS.MARGIN_SWEEPS]()) == here
+    parent, real = os.getpid(), CS.plant_margin_sweep
 
     def fails_in_the_child(pd):
         if os.getpid() != parent:
             raise RuntimeError("child")
         return real(pd)
 
-    monkeypatch.setattr(B, "plant_margin_sweep", fails_in_the_child)
-    assert pickle.dumps(B._margin_sweeps(design)()) == here
+    monkeypatch.setattr(CS, "plant_margin_sweep", fails_in_the_child)
+    with B._background(cfg, design) as bg:
+        assert pickle.dumps(bg[CS.MARGIN_SWEEPS]()) == here
+    with B._background(cfg, design) as bg:
+        assert bg  # started, never asked for
+    assert multiprocessing.active_children() == []
     monkeypatch.setenv(FIGURE_WORKERS_ENV, "1")  # no second process at all
     monkeypatch.setattr(B.multiprocessing, "get_context", lambda *a: pytest.fail("forked with 1 worker"))
-    assert pickle.dumps(B._margin_sweeps(design)()) == here
+    with B._background(cfg, design) as bg:
+        assert bg == {}
 
 
 def test_figure_step_draws_what_no_worker_started_in_the_calling_process(monkeypatch):

@@ -86,3 +86,43 @@ def test_no_fonttools_notice_reaches_the_user(tmp_path, caplog):
 def test_html_must_be_text(tmp_path):
     with pytest.raises(TypeError, match="html"):
         P.pdf_bytes(b"<p>x</p>", base_url=tmp_path)
+
+
+def _png(level: int | None, mode: str = "RGB", **kw) -> bytes:
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    rng = np.random.default_rng(7)
+    px = (rng.random((40, 60, len(mode))) * 4).astype(np.uint8) * 60  # a few levels: compressible
+    buf = io.BytesIO()
+    opts = {} if level is None else {"compress_level": level}
+    Image.fromarray(px, mode).save(buf, format="PNG", **opts, **kw)
+    return buf.getvalue()
+
+
+def test_png_idat_reads_rgb8_pngs_only():
+    import zlib
+
+    data = _png(1)
+    idat = P.png_idat(data)
+    assert idat is not None and len(zlib.decompress(idat)) == 40 * (1 + 3 * 60)  # a filter byte per row
+    assert P.png_idat(_png(1, "RGBA")) is None
+    assert P.png_idat(b"not a png") is None and P.png_idat(data[:20]) is None
+
+
+def test_png_passthrough_gives_weasyprints_own_bytes_for_default_compression(monkeypatch):
+    """An RGB PNG compressed as Pillow does by default is embedded with the bytes WeasyPrint's
+    re-encoding gives; both the passthrough and the fontTools pre-drop of GSUB/GPOS leave the
+    PDF's bytes as without them."""
+    import contextlib
+
+    url = P.figure_url("fig")
+    html = (f'<html><body><p style="font-family: DejaVu Sans">Text, bold <b>AVAV</b> Wa</p>'
+            f'<p style="font-family: DejaVu Serif"><i>italic</i></p><img src="{url}"></body></html>')
+    images = {url: _png(None)}
+    fast = P.pdf_bytes(html, base_url=".", images=images)
+    monkeypatch.setattr(P, "_png_passthrough", contextlib.nullcontext)
+    monkeypatch.setattr(P, "_layout_tables_dropped_first", contextlib.nullcontext)
+    assert P.pdf_bytes(html, base_url=".", images=images) == fast

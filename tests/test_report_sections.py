@@ -31,6 +31,30 @@ def test_register_refuses_bad_sections():
         S.register_section(S.FunctionSection("odd", "Odd", 1.5, "x.html.j2", lambda inputs: S.SectionContent()))
 
 
+def test_background_numerics_registry_and_in_process_fallback(monkeypatch):
+    """The built-in sections declare their long numerics; a key is registered once; without a
+    started process :meth:`SectionInputs.background` computes the parts here, once per build."""
+    S.registered_sections()
+    assert {"robustness", "margin_sweeps", "design_variants"} <= set(S._BACKGROUND)
+    with pytest.raises(InputError, match="key"):
+        S.register_background("", lambda cfg, design: [])
+    with pytest.raises(InputError, match="parts"):
+        S.register_background("extra-numerics", 3)
+    with pytest.raises(InputError, match="already registered"):
+        S.register_background("robustness", lambda cfg, design: [])
+    with pytest.raises(InputError, match="no background numerics"):
+        S.background_parts("nothing-here", None, None)
+    calls = []
+    monkeypatch.setitem(S._BACKGROUND, "extra-numerics",
+                        lambda cfg, design: [lambda: calls.append(1) or (cfg, 1), lambda: (design, 2)])
+    inputs = S.SectionInputs(cfg="c", design="d", record={}, rspec=None, provenance={})
+    assert inputs.background("extra-numerics") == [("c", 1), ("d", 2)]
+    assert inputs.background("extra-numerics") == [("c", 1), ("d", 2)] and calls == [1]
+    ready = S.SectionInputs(cfg="c", design="d", record={}, rspec=None, provenance={},
+                            _background={"extra-numerics": lambda: ["from a process"]})
+    assert ready.background("extra-numerics") == ["from a process"] and calls == [1]
+
+
 def test_build_must_return_section_content():
     s = S.FunctionSection("bad", "Bad", 1, "x.html.j2", lambda inputs: {"not": "content"})
     with pytest.raises(TypeError, match="SectionContent"):

@@ -28,8 +28,8 @@ from typing import Any
 
 from lqgltr import mission, study
 from lqgltr._blas import pinned_blas
-from lqgltr._procs import die_with_parent
 from lqgltr._io import atomic_output_dir, atomic_write_text, dumps_json
+from lqgltr._procs import die_with_parent
 from lqgltr.mission.config import MissionSpec
 from lqgltr.report import context as C
 from lqgltr.report.config import ReportSpec

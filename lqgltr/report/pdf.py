@@ -152,7 +152,7 @@ def png_idat(data: bytes) -> bytes | None:
     (``/FlateDecode`` with ``/Predictor 15``, ``/Colors 3``: ISO 32000-1, 7.4.4.4); see
     :func:`_png_passthrough`.
     """
-    if not isinstance(data, (bytes, bytearray)) or data[:8] != _PNG_SIGNATURE or data[12:16] != b"IHDR":
+    if not isinstance(data, (bytes, bytearray)) or len(data) < 33 or data[:8] != _PNG_SIGNATURE or data[12:16] != b"IHDR":
         return None
     depth, colour, _, _, interlace = data[24], data[25], data[26], data[27], data[28]
     if depth != 8 or colour != 2 or interlace != 0:

@@ -18,11 +18,10 @@ computes each plant's in a process of its own beside the rest of the report.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
-
-import functools
 
 import numpy as np
 from matplotlib.figure import Figure

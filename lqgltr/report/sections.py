@@ -51,17 +51,17 @@ from lqgltr.report.context import ReportFigure
 __all__ = [
     "SECTION_MODULES",
     "BackgroundParts",
+    "BuiltSection",
     "FunctionSection",
     "ReportFigure",
-    "BuiltSection",
     "Section",
     "SectionContent",
     "SectionInputs",
     "background_parts",
+    "build_sections",
     "register_background",
     "register_section",
     "registered_sections",
-    "build_sections",
     "section_template_dirs",
 ]
 
