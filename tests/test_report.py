@@ -515,7 +515,8 @@ def test_background_parts_in_forked_processes_equal_the_in_process_ones(small, m
     """The sections' background numerics (here the margin-vs-ρ data of each plant) computed in
     forked processes, while the missions run, are the data computed here, bit for bit; a failing
     child falls back to computing its part here; a process whose result is not asked for is
-    ended; with one figure worker nothing is forked."""
+    ended; more parts than processes share them; with one figure worker nothing is forked."""
+    import functools
     import multiprocessing
     import os
     import pickle
@@ -547,6 +548,16 @@ def test_background_parts_in_forked_processes_equal_the_in_process_ones(small, m
     with B._background(cfg, design) as bg:
         assert bg  # started, never asked for
     assert multiprocessing.active_children() == []
+    # more parts than processes: shared out round robin, the results still in order
+    from lqgltr.report import sections as S
+
+    monkeypatch.setattr(B, "BACKGROUND_PROCESSES_MAX", 2)
+    monkeypatch.setitem(S._BACKGROUND, "test-numbers",
+                        lambda cfg, design: [functools.partial(lambda k: (k, os.getpid() != parent), k) for k in range(5)])
+    with B._background(cfg, design) as bg:
+        got = bg["test-numbers"]()
+        assert [k for k, _ in got] == list(range(5)) and all(child for _, child in got)
+        assert pickle.dumps(bg[CS.MARGIN_SWEEPS]()) == here
     monkeypatch.setenv(FIGURE_WORKERS_ENV, "1")  # no second process at all
     monkeypatch.setattr(B.multiprocessing, "get_context", lambda *a: pytest.fail("forked with 1 worker"))
     with B._background(cfg, design) as bg:

@@ -273,45 +273,60 @@ def _linked(context: Mapping[str, Any], specs: Sequence[C.ReportFigure]) -> dict
     return ctx
 
 
-def _part_child(part: Callable[[], Any], conn: Any, parent: int) -> None:
-    """In a forked process of :func:`_start_background`: compute, send, exit (or die with the parent)."""
+#: At most this many forked processes for the background parts; a study with more parts (many
+#: plants) shares them out, round robin, each process computing its parts one after the other.
+BACKGROUND_PROCESSES_MAX = 8
+
+
+def _parts_child(parts: Sequence[Callable[[], Any]], conn: Any, parent: int) -> None:
+    """In a forked process of :func:`_background`: compute each part, send ``("ok", value)`` or
+    ``("error", message)`` per part, exit (or die with the parent)."""
     die_with_parent(parent)
+    out: list[tuple[str, Any]] = []
     try:
         with pinned_blas():
-            conn.send(("ok", part()))
-    except Exception as exc:  # noqa: BLE001 (any failure: reported to the parent, which computes the part itself)
-        conn.send(("error", f"{type(exc).__name__}: {exc}"))
+            for part in parts:
+                try:
+                    out.append(("ok", part()))
+                except Exception as exc:  # noqa: BLE001 (reported to the parent, which computes the part itself)
+                    out.append(("error", f"{type(exc).__name__}: {exc}"))
+        conn.send(out)
     finally:
         conn.close()
 
 
 class _Forked:
-    """One background part computing in a forked process; :meth:`result` waits for it (or computes
-    it here when the process failed), :meth:`close` ends a process whose result was not asked for."""
+    """Background parts computing in one forked process; :meth:`result` waits for them once (and
+    computes here a part whose computation or process failed); :meth:`close` ends a process whose
+    results were not asked for."""
 
-    def __init__(self, mp: Any, part: Callable[[], Any]) -> None:
-        self.part = part
+    def __init__(self, mp: Any, parts: Sequence[Callable[[], Any]]) -> None:
+        self.parts = list(parts)
         self.recv, send = mp.Pipe(duplex=False)
-        self.child = mp.Process(target=_part_child, args=(part, send, os.getpid()), daemon=True)  # fork: nothing pickled
+        self.child = mp.Process(target=_parts_child, args=(self.parts, send, os.getpid()),
+                                daemon=True)  # fork: nothing pickled
         self.child.start()
         send.close()
-        self.done = False
+        self.values: list[Any] | None = None
 
-    def result(self) -> Any:
-        try:
-            status, value = self.recv.recv()
-        except EOFError:
-            status, value = "error", "the process ended without a result"
-        finally:
-            self.done = True
-            self.recv.close()
-            self.child.join()
-        return value if status == "ok" else self.part()
+    def result(self, j: int) -> Any:
+        """The value of part ``j``."""
+        if self.values is None:
+            try:
+                got = self.recv.recv()
+            except EOFError:
+                got = []  # the process ended without a result
+            finally:
+                self.recv.close()
+                self.child.join()
+            if len(got) != len(self.parts):
+                got = [("error", "no result")] * len(self.parts)
+            self.values = [v if status == "ok" else part() for (status, v), part in zip(got, self.parts)]
+        return self.values[j]
 
     def close(self) -> None:
-        if not self.done:
-            self.done = True
-            self.child.terminate()  # its result was not asked for (a failed build)
+        if self.values is None and self.child.pid is not None and not self.recv.closed:
+            self.child.terminate()  # its results were not asked for (a failed build)
             self.recv.close()
             self.child.join()
 
@@ -320,26 +335,31 @@ class _Forked:
 def _background(cfg: Any, design: Any) -> Iterator[dict[str, Callable[[], list[Any]]]]:
     """Start the sections' background numerics (:func:`lqgltr.report.sections.background_parts`:
     the robustness analysis of every plant with a box, the margin-vs-ρ data of every plant, the
-    design variants), each part in a forked process of its own, so that they run while this
-    process simulates the missions and builds the other sections; yields key -> a function that
-    waits for that key's results (:attr:`SectionInputs._background`). Nothing is started (the
-    sections compute their numerics here) when only one figure worker is allowed
-    (:data:`lqgltr.report.figure_step.FIGURE_WORKERS_ENV` = 1) or without fork; a part whose
-    process fails is computed here. Processes still running on exit are ended."""
+    design variants) in forked processes, one per part (at most :data:`BACKGROUND_PROCESSES_MAX`),
+    so that they run while this process simulates the missions and builds the other sections;
+    yields key -> a function that waits for that key's results (:attr:`SectionInputs._background`).
+    Nothing is started (the sections compute their numerics here) when only one figure worker is
+    allowed (:data:`lqgltr.report.figure_step.FIGURE_WORKERS_ENV` = 1) or without fork; a part
+    whose computation or process fails is computed here. Processes still running on exit are
+    ended."""
     parts = background_parts(None, cfg, design)
     if not parts or figure_workers(2) < 2 or "fork" not in multiprocessing.get_all_start_methods():
         yield {}
         return
     mp = multiprocessing.get_context("fork")
-    forked: dict[str, list[_Forked]] = {}
+    flat = [(key, part) for key, ps in parts.items() for part in ps]
+    n = min(len(flat), BACKGROUND_PROCESSES_MAX)
+    where: dict[str, list[tuple[int, int]]] = {key: [] for key in parts}  # key -> (process, index in it)
+    for i, (key, _) in enumerate(flat):
+        where[key].append((i % n, i // n))
+    forked: list[_Forked] = []
     try:
-        for key, ps in parts.items():
-            forked[key] = [_Forked(mp, p) for p in ps]
-        yield {key: functools.partial(lambda fs: [f.result() for f in fs], fs) for key, fs in forked.items()}
+        for g in range(n):
+            forked.append(_Forked(mp, [part for _, part in flat[g::n]]))
+        yield {key: functools.partial(lambda at: [forked[g].result(j) for g, j in at], at) for key, at in where.items()}
     finally:
-        for fs in forked.values():
-            for f in fs:
-                f.close()
+        for f in forked:
+            f.close()
 
 
 def _has_mission(cfg: Any, design: Any) -> bool:
