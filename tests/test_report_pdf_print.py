@@ -67,3 +67,42 @@ def test_pdf_prints_one_row_per_claim_with_the_causes_that_explain_it():
 
 def test_only_the_pdf_context_asks_for_the_print_form():
     assert _linked({"figures": {}}, [])["pdf_print"] is True
+
+
+def test_a_table_with_a_pdf_form_prints_it_in_the_pdf_only():
+    short = {**OTHER, "title": "Joint test, the largest of each claim", "rows": [{"cells": ["one row"]}]}
+    section = {"stale": False, "tables": [ATTRIBUTION, {**OTHER, "pdf": short}]}
+    env = _environment(None)
+    macros = env.get_template("macros.html.j2").make_module()
+    template = env.get_template("fidelity_detail.html.j2")
+    assert _table(template.render(section=section, m=macros), "tab-interactions") == _table(_render(), "tab-interactions")
+    printed = _table(template.render(section=section, m=macros, pdf_print=True), "tab-interactions")
+    assert "one row" in printed and "the largest of each claim" in printed
+
+
+def test_joint_test_printed_one_row_per_claim_with_its_largest_interaction():
+    """On the committed fidelity study: the PDF's joint test has one row per claim with an
+    interaction that is not zero, their count, and the largest; the whole table keeps every one."""
+    from pathlib import Path
+
+    from lqgltr.config import load_study
+    from lqgltr.report.fidelity_view import fidelity_section
+    from lqgltr.report.inputs import load_fidelity
+    from lqgltr.study import design_study
+
+    root = Path(__file__).resolve().parents[1]
+    data = load_fidelity(None, root / "reports" / "remus_platoon")
+    if data is None:
+        import pytest
+
+        pytest.skip("no committed fidelity study")
+    design = design_study(load_study(root / "studies" / "remus_platoon.yaml"), margins=False)
+    table = next(t for t in fidelity_section(data, design)["tables"] if t["id"] == "tab-interactions")
+    whole, short = table["rows"], table["pdf"]["rows"]
+    claims = list(dict.fromkeys(r["cells"][0] for r in whole))
+    assert [r["cells"][0] for r in short] == claims
+    assert sum(int(r["cells"][1]) for r in short) == len(whole)
+    for r in short:
+        mine = [w for w in whole if w["cells"][0] == r["cells"][0]]
+        assert [r["cells"][2], r["cells"][3]] in [w["cells"][1:] for w in mine]
+    assert f"the {len(whole)} interactions" in table["pdf"]["note"]
