@@ -45,7 +45,8 @@ NOISE_LOOPS = ("ltr", "lqg_w0", "lqg_physical")
 
 @dataclass(frozen=True, eq=False)
 class RecoveryCurves:
-    """The loops of Fig. 3 on one grid: target loop, LQG/LTR loop, plain LQG (``StateSpace``);
+    """The loops of Fig. 3 on one grid: target loop, LQG/LTR loop, plain LQG
+    (:class:`lqgltr.lti.SystemData`);
     :func:`lqgltr.analysis.plots.sigma_plot` draws their singular values."""
 
     omega: np.ndarray
@@ -169,7 +170,9 @@ def _domain(pd: PlantDesign, *, from_table: bool) -> DomainDesign:
             alpha[kind] = _alphas(pd.plant, K)
     alpha["target"] = {"input": float(mc.target_alpha) if mc is not None else multiloop_alpha(res.target_loop)}
     omega = np.asarray(res.omega, dtype=float)
-    curves = RecoveryCurves(omega, res.target_loop, res.loops[i], pd.lqg.loops[0])
+    # matrices (SystemData), not python-control systems: they pickle (the report computes this
+    # in a forked process) and draw the same curves
+    curves = RecoveryCurves(omega, res.target_system(), res.loop_system(i), pd.lqg.loop_system(0))
     return DomainDesign(plant=pd.name, domain="continuous" if pd.dt is None else "discrete", dt=pd.dt,
                         rho=float(pd.choice.rho), error=float(pd.choice.error), band=d.band, alpha=alpha, curves=curves)
 

@@ -279,18 +279,17 @@ BACKGROUND_PROCESSES_MAX = 8
 
 
 def _parts_child(parts: Sequence[Callable[[], Any]], conn: Any, parent: int) -> None:
-    """In a forked process of :func:`_background`: compute each part, send ``("ok", value)`` or
-    ``("error", message)`` per part, exit (or die with the parent)."""
+    """In a forked process of :func:`_background`: compute each part and send ``("ok", value)``,
+    or ``("error", message)`` when it fails or its value cannot be pickled, one message per part in
+    order; exit (or die with the parent)."""
     die_with_parent(parent)
-    out: list[tuple[str, Any]] = []
     try:
         with pinned_blas():
             for part in parts:
                 try:
-                    out.append(("ok", part()))
-                except Exception as exc:  # noqa: BLE001 (reported to the parent, which computes the part itself)
-                    out.append(("error", f"{type(exc).__name__}: {exc}"))
-        conn.send(out)
+                    conn.send(("ok", part()))  # pickled whole before a byte is sent
+                except Exception as exc:  # noqa: BLE001 (a failed or unpicklable part: the parent computes it)
+                    conn.send(("error", f"{type(exc).__name__}: {exc}"))
     finally:
         conn.close()
 
@@ -312,15 +311,16 @@ class _Forked:
     def result(self, j: int) -> Any:
         """The value of part ``j``."""
         if self.values is None:
+            got: list[tuple[str, Any]] = []
             try:
-                got = self.recv.recv()
+                while len(got) < len(self.parts):
+                    got.append(self.recv.recv())  # one message per part, in order
             except EOFError:
-                got = []  # the process ended without a result
+                pass  # the process ended early: the parts it did not send are computed here
             finally:
                 self.recv.close()
                 self.child.join()
-            if len(got) != len(self.parts):
-                got = [("error", "no result")] * len(self.parts)
+            got += [("error", "no result")] * (len(self.parts) - len(got))
             self.values = [v if status == "ok" else part() for (status, v), part in zip(got, self.parts)]
         return self.values[j]
 
