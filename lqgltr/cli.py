@@ -59,6 +59,7 @@ study = lazy_module("lqgltr.study")
 plots = lazy_module("lqgltr.analysis.plots")
 report_render = lazy_module("lqgltr.report.render")
 fidelity = lazy_module("lqgltr.fidelity.run")
+fidelity_config = lazy_module("lqgltr.fidelity.config")
 figure_step = lazy_module("lqgltr.report.figure_step")
 robust_study = lazy_module("lqgltr.robust_study")
 
@@ -519,7 +520,7 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     cfg, out, design = _load_and_design(args, "fidelity", lambda c: (fidelity.check_study(c), check_mission(c)))
     result = fidelity.run_fidelity(cfg, design, refit=args.refit)
     with atomic_output_dir(out) as stage:
-        write_json(stage / "fidelity.json", result.to_json_dict(), digits=fidelity.JSON_DIGITS)
+        write_json(stage / "fidelity.json", result.to_json_dict(), digits=fidelity_config.JSON_DIGITS)
     print(_calibration_summary(result))
     print(f"wrote fidelity.json to {out}")
     return 0
