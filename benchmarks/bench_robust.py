@@ -65,10 +65,10 @@ from pathlib import Path
 import _repo  # noqa: F401 - first: this checkout's lqgltr on sys.path (benchmarks/_repo.py)
 import numpy as np
 
+from lqgltr.analysis.robust import robstab
 from lqgltr.config import load_study
 from lqgltr.robust_study import closed_loops
 from lqgltr.study import design_plant
-from lqgltr.analysis.robust import robstab
 from lqgltr.uncertain.systems import USS
 
 STUDY = Path(__file__).resolve().parent.parent / "studies" / "remus_platoon.yaml"
@@ -121,7 +121,7 @@ def _counting() -> list[int]:
     calls = [0]
     inner = rm._ab13md
 
-    def counted(M, s):  # noqa: ANN001, ANN202 - a thin wrapper
+    def counted(M, s):
         calls[0] += 1
         return inner(M, s)
 

@@ -47,8 +47,8 @@ from lqgltr._io import (
 from lqgltr._lazy import lazy_module
 from lqgltr._paths import resolve_in_study_folder
 from lqgltr._text import EscapingWriter, text_table
-from lqgltr.study_checks import check_mission
 from lqgltr.errors import InputError
+from lqgltr.study_checks import check_mission
 from lqgltr.study_template import study_template
 
 if TYPE_CHECKING:

@@ -36,10 +36,10 @@ import numpy as np
 from lqgltr.errors import InputError
 
 __all__ = [
+    "ERROR_DEFINITIONS",
     "GM_INF",
     "GM_ZERO",
     "RECORD_VERSION",
-    "ERROR_DEFINITIONS",
     "ROUNDOFF",
     "clean_matrix",
     "clean_values",

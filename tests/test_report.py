@@ -372,9 +372,9 @@ def test_context_builders_return_figure_specs_and_draw_nothing(small, monkeypatc
     """Issue 12: the design section names its figures (function + data); the figure step draws."""
     import matplotlib.figure
 
-    from lqgltr.report.figure_step import draw_figures
     from lqgltr.report.context import ReportFigure
     from lqgltr.report.design_view import design_section
+    from lqgltr.report.figure_step import draw_figures
 
     _, design = small
 
@@ -391,8 +391,8 @@ def test_context_builders_return_figure_specs_and_draw_nothing(small, monkeypatc
 
 
 def test_figure_step_gives_the_same_bytes_in_worker_processes():
-    from lqgltr.report.figure_step import draw_figures
     from lqgltr.report.context import ReportFigure
+    from lqgltr.report.figure_step import draw_figures
 
     w = np.logspace(-2, 2, 40)
     specs = [ReportFigure(f"f{k}", str(k), "t", "c", FD.fig_recovery,  # systems: not picklable, inherited

@@ -15,9 +15,9 @@ import time
 import pytest
 
 weasyprint = pytest.importorskip("weasyprint")
-from weasyprint.pdf import fonts as wp_fonts  # noqa: E402
+from weasyprint.pdf import fonts as wp_fonts
 
-from lqgltr.report import pdf as P  # noqa: E402
+from lqgltr.report import pdf as P
 
 HTML = """<!doctype html><html><head><style>
 body { font-family: "DejaVu Serif", serif; } code { font-family: "DejaVu Sans Mono", monospace; }

@@ -31,9 +31,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from lqgltr._lazy import lazy_module
-from lqgltr.lti import freqresp, sampled_ss_data
 from lqgltr.analysis.mu import _mu_upper_batch
 from lqgltr.errors import InputError
+from lqgltr.lti import freqresp, sampled_ss_data
 
 if TYPE_CHECKING:
     import control

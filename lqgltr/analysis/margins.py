@@ -27,9 +27,15 @@ import numpy as np
 
 from lqgltr._lazy import lazy_module
 from lqgltr.analysis.frd import frd_loop_margins, is_frd
-from lqgltr.lti import FreqResponse, from_tustin_frequency, is_stable_set, sampled_ss_data, tustin_equivalent
 from lqgltr.analysis.sigma import hamiltonian_frequencies, invariant_zeros, system_grid
 from lqgltr.errors import InputError
+from lqgltr.lti import (
+    FreqResponse,
+    from_tustin_frequency,
+    is_stable_set,
+    sampled_ss_data,
+    tustin_equivalent,
+)
 
 #: scipy.optimize is loaded by the first search that needs it: importing it costs 0.2 s, and
 #: ``lqgltr simulate`` designs without one (docs/performance.md).

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import minimize
 
-from lqgltr.lti import FreqResponse
+from lqgltr.analysis.robust_dg import Scaling, dg_bound, polish
 from lqgltr.analysis.robust_mu import (
     Structure,
     cheap_upper,
@@ -38,10 +38,10 @@ from lqgltr.analysis.robust_mu import (
     round_out,
     screen,
 )
-from lqgltr.analysis.robust_dg import Scaling, dg_bound, polish
 from lqgltr.analysis.robust_search import Pieces, pieces, worst_direction
 from lqgltr.analysis.sigma import check_omega, peak_gain
 from lqgltr.errors import InputError
+from lqgltr.lti import FreqResponse
 
 __all__ = ["RobStabResult", "WCGainResult", "robstab", "wcgain"]
 

@@ -27,14 +27,20 @@ from typing import Any
 import numpy as np
 from scipy.optimize import minimize
 
-from lqgltr.lti import FreqResponse, SystemData
 from lqgltr.analysis.diskmargin import disk_gain_phase, disk_margins
 from lqgltr.analysis.mu import _mu_upper_peak
-from lqgltr.analysis.robust_dg import Scaling, dg_alpha
 from lqgltr.analysis.robust import RobStabResult, robstab
-from lqgltr.analysis.robust_mu import Structure, balanced_upper, freq_grid, mu_upper_scaled, round_out
+from lqgltr.analysis.robust_dg import Scaling, dg_alpha
+from lqgltr.analysis.robust_mu import (
+    Structure,
+    balanced_upper,
+    freq_grid,
+    mu_upper_scaled,
+    round_out,
+)
 from lqgltr.analysis.robust_search import Pieces, pieces
 from lqgltr.errors import InputError
+from lqgltr.lti import FreqResponse, SystemData
 from lqgltr.uncertain.systems import USS, as_system, as_uss, feedback
 
 __all__ = ["WCDiskMargin", "WCDiskMargins", "WCDiskMarginsIO", "wcdiskmargin"]

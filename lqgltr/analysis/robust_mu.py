@@ -32,12 +32,23 @@ from dataclasses import dataclass
 import numpy as np
 from slycot import ab13md
 
-from lqgltr.lti import FreqResponse, default_grid, discrete_grid
 from lqgltr.analysis.mu import _mu_upper_screened, _osborne_bound
 from lqgltr.analysis.robust_dg import Scaling, congruence, dg_bound, from_ab13md
+from lqgltr.lti import FreqResponse, default_grid, discrete_grid
 
-__all__ = ["Structure", "balanced_upper", "freq_grid", "round_out", "mu_upper", "mu_upper_curve", "mu_upper_scaled", "refine_peaks",
-           "refine_screened", "screen", "screened_upper"]
+__all__ = [
+    "Structure",
+    "balanced_upper",
+    "freq_grid",
+    "mu_upper",
+    "mu_upper_curve",
+    "mu_upper_scaled",
+    "refine_peaks",
+    "refine_screened",
+    "round_out",
+    "screen",
+    "screened_upper",
+]
 
 def ab13md_budget(q: int) -> int:
     """Most AB13MD evaluations of one frequency sweep (its cost grows like ``q^3``); the other
@@ -278,7 +289,7 @@ def _bracket(w: np.ndarray, i: int, dt: float | None) -> tuple[float, float]:
     return float(a), float(b)
 
 
-def refine_screened(f: "FreqResponse", s: Structure, w: np.ndarray, mu: np.ndarray, transform,
+def refine_screened(f: FreqResponse, s: Structure, w: np.ndarray, mu: np.ndarray, transform,
                     dt: float | None, scalings: Sequence[Scaling] = (), npeaks: int = 2, points: int = 12,
                     levels: int = 2) -> tuple[np.ndarray, np.ndarray, list[Scaling]]:
     """Local refinement of the ``npeaks`` largest local maxima of a sampled bound by screening.
@@ -307,7 +318,7 @@ def refine_screened(f: "FreqResponse", s: Structure, w: np.ndarray, mu: np.ndarr
     return ws, ms, known
 
 
-def refine_peaks(f: "FreqResponse", s: Structure, w: np.ndarray, mu: np.ndarray, transform,
+def refine_peaks(f: FreqResponse, s: Structure, w: np.ndarray, mu: np.ndarray, transform,
                  dt: float | None, npeaks: int = 2, steps: int = 6) -> tuple[np.ndarray, np.ndarray]:
     """Golden-section refinement of the ``npeaks`` largest local maxima of a sampled bound
     (AB13MD at every step: the reference path of :func:`refine_screened`).

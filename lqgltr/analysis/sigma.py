@@ -21,6 +21,9 @@ import numpy as np
 import scipy.linalg as sla
 
 from lqgltr._lazy import lazy_module
+from lqgltr._validate import frequencies
+from lqgltr.analysis.frd import frd_response, is_frd
+from lqgltr.errors import InputError
 from lqgltr.lti import (
     FreqResponse,
     default_grid,
@@ -32,9 +35,6 @@ from lqgltr.lti import (
     to_tustin_frequency,
     tustin_equivalent,
 )
-from lqgltr._validate import frequencies
-from lqgltr.analysis.frd import frd_response, is_frd
-from lqgltr.errors import InputError
 
 #: scipy.optimize is loaded by the first search that needs it: importing it costs 0.2 s, and
 #: ``lqgltr simulate`` designs without one (docs/performance.md).

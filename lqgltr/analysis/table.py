@@ -24,12 +24,12 @@ import numpy as np
 from lqgltr._validate import as_matrix, check_pd
 from lqgltr.analysis.diskmargin import disk_margins
 from lqgltr.analysis.guaranteed import guaranteed_margins
-from lqgltr.lti import SystemData, same_dt, sampled_ss_data, ss_data
 from lqgltr.analysis.loopsens import series_data
 from lqgltr.analysis.margins import loop_margins, sensitivity
 from lqgltr.analysis.sigma import peak_gain
 from lqgltr.design.riccati import LQRResult
 from lqgltr.errors import InputError
+from lqgltr.lti import SystemData, same_dt, sampled_ss_data, ss_data
 
 if TYPE_CHECKING:  # annotations only: importing it costs about a second (docs/performance.md)
     import control

@@ -30,8 +30,20 @@ import numpy as np
 
 from lqgltr.errors import InputError
 
-__all__ = ["Blocks", "LFT", "add", "concat", "constant", "evaluate", "inverse", "kron_eye", "matmul",
-           "reduce", "select", "transpose"]
+__all__ = [
+    "LFT",
+    "Blocks",
+    "add",
+    "concat",
+    "constant",
+    "evaluate",
+    "inverse",
+    "kron_eye",
+    "matmul",
+    "reduce",
+    "select",
+    "transpose",
+]
 
 #: ``((name, repetitions), ...)`` in the order of the rows of ``M11``, names sorted, unique.
 Blocks = tuple[tuple[str, int], ...]

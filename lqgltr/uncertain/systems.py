@@ -23,10 +23,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from lqgltr._lazy import lazy_module
-from lqgltr.lti import SystemData, check_dt, same_dt, sampled_ss_data
 from lqgltr.errors import InputError
-from lqgltr.uncertain.matrices import UMatrix, as_umatrix, normalized, umat
+from lqgltr.lti import SystemData, check_dt, same_dt, sampled_ss_data
 from lqgltr.uncertain import lft as _lft
+from lqgltr.uncertain.matrices import UMatrix, as_umatrix, normalized, umat
 
 if TYPE_CHECKING:
     import control
@@ -153,29 +153,29 @@ class USS:
                 f"{reps})")
 
     # ----------------------------------------------------- interconnections
-    def __mul__(self, other: Any) -> "USS":
+    def __mul__(self, other: Any) -> USS:
         return series(as_uss(other, "other", self.dt), self)
 
-    def __rmul__(self, other: Any) -> "USS":
+    def __rmul__(self, other: Any) -> USS:
         return series(self, as_uss(other, "other", self.dt))
 
-    def __add__(self, other: Any) -> "USS":
+    def __add__(self, other: Any) -> USS:
         return parallel(self, as_uss(other, "other", self.dt))
 
-    def __radd__(self, other: Any) -> "USS":
+    def __radd__(self, other: Any) -> USS:
         return parallel(as_uss(other, "other", self.dt), self)
 
-    def __neg__(self) -> "USS":
+    def __neg__(self) -> USS:
         n = self.nstates
         return _make(self.A, self.B, -self.C, -self.D, n, self.dt) if n else USS(umat([[-self.D]]), 0, self.dt)
 
-    def __sub__(self, other: Any) -> "USS":
+    def __sub__(self, other: Any) -> USS:
         return parallel(self, -as_uss(other, "other", self.dt))
 
-    def __rsub__(self, other: Any) -> "USS":
+    def __rsub__(self, other: Any) -> USS:
         return parallel(as_uss(other, "other", self.dt), -self)
 
-    def __getitem__(self, key: Any) -> "USS":
+    def __getitem__(self, key: Any) -> USS:
         """``usys[outputs, inputs]``: the subsystem on the same states."""
         if not isinstance(key, tuple) or len(key) != 2:
             raise InputError("key", "index a system as usys[outputs, inputs]")
@@ -186,13 +186,13 @@ class USS:
         c = np.concatenate([np.arange(n), n + cols])
         return USS(self.S[r, :][:, c], n, self.dt)
 
-    def __truediv__(self, other: Any) -> "USS":
+    def __truediv__(self, other: Any) -> USS:
         g = as_umatrix(other, "other")
         if g.shape != (1, 1):
             raise InputError("other", f"a system can only be divided by a scalar, got shape {g.shape}")
         return series(USS(g.inv() * np.eye(self.ninputs), 0, self.dt), self)
 
-    def feedback(self, other: Any = 1, sign: int = -1) -> "USS":
+    def feedback(self, other: Any = 1, sign: int = -1) -> USS:
         """``feedback(self, other, sign)`` (see :func:`feedback`)."""
         return feedback(self, other, sign)
 
