@@ -170,7 +170,7 @@ class PlantDesign:
     def controller_system(self) -> SystemData:
         """:attr:`controller` as a :class:`lqgltr.lti.SystemData` (its matrices, sample time and
         signal names) without building the python-control system: what the mission runs."""
-        return _controller_system(self.system, self.ltr.controller_matrices(self.choice.index))
+        return self.ltr.controller_system(self.choice.index)
 
     @property
     def recovered_poles(self) -> np.ndarray:
@@ -338,12 +338,6 @@ def plant_system(d: ResolvedPlant) -> SystemData:
                       None if outputs is None else tuple(outputs), None if states is None else tuple(states))
 
 
-def _controller_system(plant: SystemData, mats: tuple[np.ndarray, ...]) -> SystemData:
-    """A compensator of ``plant`` as :class:`SystemData`: inputs named as the plant's outputs,
-    outputs as its inputs (the names :func:`lqgltr.ltr` gives its controllers), same period."""
-    return SystemData(*mats, plant.dt, plant.output_labels, plant.input_labels)
-
-
 def _design(d: ResolvedPlant, prefix: str = "plant", plant_fields: Mapping[str, str] | None = None,
             margins: bool = True) -> PlantDesign:
     """The design of one resolved plant; ``prefix`` and ``plant_fields`` say which config field
@@ -396,7 +390,7 @@ def _design(d: ResolvedPlant, prefix: str = "plant", plant_fields: Mapping[str, 
         else:
             choice = choose_rho(res, d.tol, d.band)
     zeros = res.zeros  # of the squared plant (the plant when unsquared), computed by the sweep
-    controller = _controller_system(plant, res.controller_matrices(choice.index))
+    controller = res.controller_system(choice.index)
     Pm = tuple(np.asarray(X, dtype=float) for X in (plant.A, plant.B, plant.C, plant.D))
     cl = closed_loop_poles(*Pm, controller)
     unstable = np.abs(cl) >= 1 if dt is not None else cl.real >= 0
@@ -407,7 +401,7 @@ def _design(d: ResolvedPlant, prefix: str = "plant", plant_fields: Mapping[str, 
     loops: dict[str, Any] = {}
     if d.side == "input":
         loops[TARGET_LOOP] = None  # the state-feedback target F (sI - A)^{-1} B, or F (zI - A)^{-1} B
-    loops[LQG_LOOP] = _controller_system(plant, lqg.controller_matrices(0))
+    loops[LQG_LOOP] = lqg.controller_system(0)
     loops[ltr_loop_name(choice.rho)] = controller
     table = margins_table(plant, loops, F=F if d.side == "input" else None) if margins else None
     guarantees = None

@@ -433,7 +433,7 @@ def test_figure_workers_from_the_environment(monkeypatch):
 
 def test_pdf_laid_out_while_figures_are_drawn_has_the_bytes_of_a_serial_build(small, tmp_path, monkeypatch):
     """Issue 14: with worker processes the PDF is laid out while the figures are drawn (white
-    placeholders of the PNGs' size, replaced before the PDF is written); every file has the bytes
+    stand-in images of the PNGs' size, replaced before the PDF is written); every file has the bytes
     of a build that draws everything first in one process."""
     from lqgltr.report import pdf as PDF
     from lqgltr.report import provenance as P
@@ -452,11 +452,11 @@ def test_pdf_laid_out_while_figures_are_drawn_has_the_bytes_of_a_serial_build(sm
         built[workers] = {str(p): (art.out_dir / p).read_bytes() for p in art if p.name != "environment.json"}
     assert swapped == [True, True, True]  # the pooled builds kept their layout (no second one)
     assert built["1"] == built["2"] == built["3"] == built[""]
-    assert b"lqgltr-placeholder" not in built["2"]["report.pdf"]
+    assert b"lqgltr-stand-in" not in built["2"]["report.pdf"]
 
 
 def test_pending_images_fall_back_to_a_second_layout_when_a_size_is_wrong(tmp_path):
-    """A figure whose PNG is not the announced size is not squeezed into the placeholder's box:
+    """A figure whose PNG is not the announced size is not squeezed into the stand-in's box:
     the document is laid out again with the real images (same bytes as printing them directly)."""
     from PIL import Image
 

@@ -204,6 +204,14 @@ class LTRResult:
             return self.systems.data(0)
         return system_data("target_loop", self.target_loop)
 
+    def controller_system(self, i: int) -> SystemData:
+        """``controllers[i]`` as :class:`lqgltr.lti.SystemData` (inputs named as the plant's
+        outputs, outputs as its inputs, the plant's period) without building the python-control
+        system: what the missions and the margins tables read."""
+        if isinstance(self.controllers, _Systems) and self.controllers.data_specs is not None:
+            return self.controllers.data(i)
+        return system_data(f"controllers[{i}]", self.controllers[i])
+
     def controller_matrices(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``(Ak, Bk, Ck, Dk)`` of ``controllers[i]`` without building the system object."""
         return self.controllers.matrices(i) if isinstance(self.controllers, _Systems) else tuple(
@@ -576,12 +584,13 @@ def assemble(prob: LTRProblem, extra: np.ndarray | None, sw: Sweep, zeros: Zeros
         klabels["inputs"] = list(d.output_labels)
     if d.input_labels:
         klabels["outputs"] = list(d.input_labels)
-    comps, loops, loop_data_specs = [], [], []
+    comps, comp_data, loops, loop_datas = [], [], [], []
     for L, K, M in sw.gains:
         mats = compensator_matrices(d.A, d.B, d.C, d.D, K, L, current=M is not None, M=M)
         comps.append((_ss, (*mats, *extra_dt), klabels))
+        comp_data.append((SystemData, (*mats, d.dt, d.output_labels, d.input_labels)))
         loops.append((loop_ss, (d, mats, prob.side), {}))
-        loop_data_specs.append((loop_data, (d, mats, prob.side)))
+        loop_datas.append((loop_data, (d, mats, prob.side)))
     if prob.side == "input":
         labels = tuple(d.input_labels) if d.input_labels else None
         target_mats = (d.A, d.B, prob.F, np.zeros((m, m)))
@@ -599,8 +608,8 @@ def assemble(prob: LTRProblem, extra: np.ndarray | None, sw: Sweep, zeros: Zeros
         squared = (_ss, (d.A, d.B, np.vstack([d.C, extra]), np.zeros((m, m)), *extra_dt), {})
     return LTRResult(
         rho=sw.rho,
-        controllers=_Systems(comps),
-        loops=_Systems(loops, loop_data_specs),
+        controllers=_Systems(comps, comp_data),
+        loops=_Systems(loops, loop_datas),
         recovery_error=band_max(sw.curves),
         error_curves=sw.curves,
         dummy_columns=extra,

@@ -247,12 +247,12 @@ def _fetcher(images: Mapping[str, bytes]) -> Any:
     return _Figures()
 
 
-def _placeholder(url: str, size: tuple[int, int]) -> bytes:
-    """A white RGB PNG of ``size`` that names ``url`` (so every placeholder's bytes are unique)."""
+def _stand_in(url: str, size: tuple[int, int]) -> bytes:
+    """A white RGB PNG of ``size`` that names ``url`` (so every stand-in's bytes are unique)."""
     from PIL import Image, PngImagePlugin
 
     info = PngImagePlugin.PngInfo()
-    info.add_text("lqgltr-placeholder", url)
+    info.add_text("lqgltr-stand-in", url)
     buf = io.BytesIO()
     Image.new("RGB", size, (255, 255, 255)).save(buf, format="PNG", compress_level=1, pnginfo=info)
     return buf.getvalue()
@@ -267,20 +267,20 @@ def _png_size(data: bytes) -> tuple[int, int] | None:
         return im.size if ok else None
 
 
-def _put_images(cache: dict[Any, Any], placeholders: Mapping[str, bytes], images: Mapping[str, bytes],
+def _put_images(cache: dict[Any, Any], stand_ins: Mapping[str, bytes], images: Mapping[str, bytes],
                 sizes: Mapping[str, tuple[int, int]]) -> bool:
-    """Replace, in WeasyPrint's image cache, the bytes of every placeholder by its real image.
+    """Replace, in WeasyPrint's image cache, the bytes of every stand-in image by its real image.
 
     WeasyPrint reads an image's header (size, mode) when it lays the document out and keeps its
-    bytes in the ``cache`` it was given until it writes the PDF. True when every placeholder
-    was found there exactly once and every real image has its placeholder's size and mode;
+    bytes in the ``cache`` it was given until it writes the PDF. True when every stand-in image
+    was found there exactly once and every real image has its stand-in's size and mode;
     otherwise nothing is changed and the caller lays the document out again with the real images.
     """
-    if set(images) != set(placeholders) or any(_png_size(images[u]) != tuple(sizes[u]) for u in placeholders):
+    if set(images) != set(stand_ins) or any(_png_size(images[u]) != tuple(sizes[u]) for u in stand_ins):
         return False
-    by_bytes = {data: url for url, data in placeholders.items()}
+    by_bytes = {data: url for url, data in stand_ins.items()}
     found = [(key, by_bytes[v]) for key, v in cache.items() if isinstance(v, bytes) and v in by_bytes]
-    if sorted(url for _, url in found) != sorted(placeholders):
+    if sorted(url for _, url in found) != sorted(stand_ins):
         return False
     for key, url in found:
         cache[key] = images[url]
@@ -301,10 +301,10 @@ def pdf_bytes(html: str, *, base_url: str | Path, images: Mapping[str, bytes] | 
         URL (:func:`figure_url`) -> PNG bytes of the figures the document references so.
     pending : PendingImages, optional
         Instead of ``images``: figures still being drawn. The document is laid out with white
-        placeholders of the same pixel size (the layout reads only an image's size), then
-        ``pending.fetch()`` waits for the figures, which take the placeholders' place before the
+        stand-in images of the same pixel size (the layout reads only an image's size), then
+        ``pending.fetch()`` waits for the figures, which take the stand-ins' place before the
         PDF is written; the bytes are those of a PDF printed from ``images`` (the layout is
-        repeated with the real images if WeasyPrint did not keep the placeholders where
+        repeated with the real images if WeasyPrint did not keep the stand-in images where
         expected, or a figure's size differs from the announced one).
 
     Returns
@@ -328,11 +328,11 @@ def pdf_bytes(html: str, *, base_url: str | Path, images: Mapping[str, bytes] | 
         if pending is None:
             doc = render(images or {})
         else:
-            placeholders = {url: _placeholder(url, size) for url, size in pending.sizes.items()}
+            stand_ins = {url: _stand_in(url, size) for url, size in pending.sizes.items()}
             cache: dict[Any, Any] = {}
-            doc = render(placeholders, cache)
+            doc = render(stand_ins, cache)
             real = pending.fetch()
-            if not _put_images(cache, placeholders, real, pending.sizes):
+            if not _put_images(cache, stand_ins, real, pending.sizes):
                 doc = render(real)
         doc.metadata.created = None
         doc.metadata.modified = None
